@@ -1,0 +1,40 @@
+//! # edrf-core
+//!
+//! The `no_std`, fixed-memory heart of the edrf warning firmware: the Enhanced Driving Risk
+//! Field (EDRF) of Jiang et al., the pairwise risk level F on a coarse ego-centred grid, and the
+//! forward-collision and cut-in warning engine built on it.
+//!
+//! Everything here is `#![no_std]`, without `alloc`, with capacities fixed by the constants in
+//! [`capacity`]. All arithmetic is `f32` through `libm` (or `micromath` with the `fast-math`
+//! feature, where tests show it is accurate enough).
+//!
+//! Data flow for one radar cycle: [`EgoMotion`] + [`Snapshot`] → [`Engine::step`] →
+//! [`Outputs`].
+#![no_std]
+#![forbid(unsafe_code)]
+#![deny(missing_docs)]
+
+#[cfg(feature = "std")]
+extern crate std;
+
+pub(crate) mod fmt;
+
+pub mod capacity;
+pub mod ego;
+pub mod engine;
+pub mod geometry;
+pub mod mode;
+pub mod object;
+pub mod output;
+pub mod params;
+pub mod time;
+
+pub use capacity::{MAX_MODES, MAX_OBJECTS, MAX_PATH_POINTS};
+pub use ego::{Direction, EgoMotion, VehicleParams};
+pub use engine::Engine;
+pub use geometry::Vec2;
+pub use mode::{Mode, Modes, Path};
+pub use object::{DynProp, Object, ObjectClass, Snapshot};
+pub use output::{Level, ObjectRisk, Outputs, Status, Warning, WarningKind, Why};
+pub use params::Params;
+pub use time::Timestamp;

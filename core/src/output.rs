@@ -1,0 +1,103 @@
+//! What the engine returns each cycle.
+
+use crate::capacity::MAX_OBJECTS;
+use crate::geometry::Vec2;
+
+/// Warning level.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum Level {
+    /// No warning.
+    #[default]
+    Off,
+    /// Caution (pre-warning).
+    Caution,
+    /// Warning (driver must act).
+    Warning,
+}
+
+/// Which warning.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum WarningKind {
+    /// Forward collision warning.
+    Fcw,
+    /// Cut-in warning.
+    CutIn,
+}
+
+/// Engine status, sent in every warning frame.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum Status {
+    /// Inputs fresh and complete; warnings are live.
+    Ok,
+    /// An incomplete radar cycle was dropped, or inputs are otherwise unusable this cycle: no
+    /// warnings.
+    Degraded,
+    /// The ego-motion input or the object list is stale: no warnings.
+    InputTimeout,
+    /// Outside the operating range (speed outside 10–145 km/h, reversing) or not yet
+    /// initialised: no warnings.
+    #[default]
+    NotAvailable,
+}
+
+/// The quantities behind a warning decision, so a user can see why it fired.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Why {
+    /// The paper-faithful risk level F between the ego field and the object field.
+    pub f: f32,
+    /// Where F is reached, ego frame, m.
+    pub f_at: Vec2,
+    /// Time to collision, s, acceleration-aware; `None` when not closing.
+    pub ttc: Option<f32>,
+    /// Deceleration the ego needs, after the reaction time, to avoid the collision, m/s²
+    /// (positive = braking).
+    pub required_decel: f32,
+    /// Bumper-to-object range, m.
+    pub range: f32,
+    /// Closing speed, m/s (positive = closing).
+    pub closing_speed: f32,
+}
+
+/// One warning output.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Warning {
+    /// Level after debounce and hysteresis.
+    pub level: Level,
+    /// The radar object ID it concerns, `None` when `Off`.
+    pub object: Option<u8>,
+    /// The quantities behind it.
+    pub why: Why,
+}
+
+/// Per-object risk of one cycle.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct ObjectRisk {
+    /// Radar object ID.
+    pub id: u8,
+    /// The quantities computed for it.
+    pub why: Why,
+    /// The object is in (or its dominant mode enters) the ego's predicted corridor.
+    pub in_path: bool,
+}
+
+/// The engine's outputs for one cycle.
+#[derive(Clone, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Outputs {
+    /// Status.
+    pub status: Status,
+    /// Forward-collision warning.
+    pub fcw: Warning,
+    /// Cut-in warning.
+    pub cut_in: Warning,
+    /// Per-object risk, in snapshot order.
+    pub objects: heapless::Vec<ObjectRisk, MAX_OBJECTS>,
+    /// Cycles stepped since the engine was created.
+    pub cycle: u32,
+}

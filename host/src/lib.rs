@@ -1,0 +1,2 @@
+//! The library behind the `edrf` command, shared with the acceptance suites.
+#![forbid(unsafe_code)]

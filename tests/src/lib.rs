@@ -1,0 +1,2 @@
+//! Shared harness for the acceptance suites.
+#![forbid(unsafe_code)]
