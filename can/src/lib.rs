@@ -3,6 +3,41 @@
 //! `no_std` codec for the Continental ARS408-21 object list and the ego-motion inputs, the
 //! cycle assembler that turns frames into [`edrf_core::Snapshot`]s, and the E2E-protected
 //! warning and status frames the firmware sends.
+//!
+//! Layers, each with its own small error type:
+//! - [`wire`]: one file per message, a checked `Packet` view and a `Repr` in SI units
+//!   ([`wire::WireError`]);
+//! - [`frame`]: any [`embedded_can::Frame`] classified into a known message
+//!   ([`frame::FrameError`]);
+//! - [`assemble`]: measurement cycles into snapshots, ego motion with receive times, and the
+//!   diagnostics ([`assemble::DropReason`]);
+//! - [`e2e`] and [`output`]: alive counter and CRC-8 of the project's frames
+//!   ([`e2e::E2eError`], [`output::DecodeError`]).
+//!
+//! `dbc/edrf.dbc` describes every frame; `tests/dbc.rs` checks the signal tables against it.
 #![no_std]
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
+
+#[cfg(feature = "std")]
+extern crate std;
+
+pub(crate) mod fmt;
+
+pub mod assemble;
+pub mod e2e;
+pub mod frame;
+pub mod output;
+pub mod wire;
+
+/// The frame trait this crate works with, re-exported so integrators name the same version.
+pub use embedded_can;
+
+pub use assemble::{
+    Assembler, AssemblerConfig, Diagnostics, DropReason, EgoInputs, Event, Mounting,
+};
+pub use frame::{classify, decode, CanFrame, FrameError, Message, MessageKind};
+pub use output::{
+    DecodeError, Protected, StatusDecoder, StatusEncoder, SteeringDecoder, SteeringEncoder,
+    WarningDecoder, WarningEncoder,
+};
