@@ -1,0 +1,127 @@
+//! The one error type of the prediction layer: what was wrong, and where it came from.
+
+use core::fmt;
+
+/// Which input quantity an error is about.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum Quantity {
+    /// An object's position.
+    Position,
+    /// An object's relative velocity.
+    Velocity,
+    /// An object's relative acceleration.
+    Acceleration,
+    /// An object's heading.
+    Heading,
+    /// The ego speed.
+    EgoSpeed,
+    /// The ego longitudinal acceleration.
+    EgoAccel,
+    /// The ego yaw rate.
+    EgoYawRate,
+    /// The ego path curvature (or the steering angle it came from).
+    EgoCurvature,
+    /// The vehicle wheelbase.
+    Wheelbase,
+}
+
+/// Which [`crate::predict::KinematicConfig`] field is invalid.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum ConfigField {
+    /// `horizon`.
+    Horizon,
+    /// `step`.
+    Step,
+    /// `lane_width`.
+    LaneWidth,
+    /// `stationary_speed` or `stationary_speed_dyn_prop`.
+    StationarySpeed,
+    /// `brake_decel`.
+    BrakeDecel,
+    /// `max_road_curvature`.
+    MaxRoadCurvature,
+    /// `path_tolerance`.
+    PathTolerance,
+    /// One of the lane-change shape constants.
+    LaneChangeShape,
+    /// One of the probability-model constants.
+    Probability,
+    /// One of the physical clamps (acceleration, lateral acceleration).
+    Limits,
+}
+
+/// Why a prediction failed. Every variant names the object (radar ID) or the mode and point it
+/// came from, so the caller can count and report it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum PredictError {
+    /// An object quantity is NaN or infinite.
+    NonFiniteObject {
+        /// Radar object ID.
+        id: u8,
+        /// The quantity.
+        quantity: Quantity,
+    },
+    /// An object quantity is finite but outside anything a radar can report (see
+    /// [`crate::predict::limits`]).
+    ObjectOutOfRange {
+        /// Radar object ID.
+        id: u8,
+        /// The quantity.
+        quantity: Quantity,
+    },
+    /// An ego quantity is NaN, infinite or outside its physical range.
+    InvalidEgo(Quantity),
+    /// The predictor configuration is invalid.
+    InvalidConfig(ConfigField),
+    /// Externally supplied modes: the set is empty.
+    NoModes,
+    /// Externally supplied modes: a mode has no points.
+    EmptyPath {
+        /// Index of the mode.
+        mode: u8,
+    },
+    /// Externally supplied modes: a point is NaN, infinite or out of range.
+    InvalidPoint {
+        /// Index of the mode.
+        mode: u8,
+        /// Index of the point in the mode's path.
+        point: u8,
+    },
+    /// Externally supplied modes: a probability is NaN, infinite or negative.
+    InvalidProbability {
+        /// Index of the mode.
+        mode: u8,
+    },
+    /// Externally supplied modes: all probabilities are zero, so they cannot be normalised.
+    ZeroProbabilities,
+}
+
+impl fmt::Display for PredictError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            PredictError::NonFiniteObject { id, quantity } => {
+                write!(f, "object {id}: non-finite {quantity:?}")
+            }
+            PredictError::ObjectOutOfRange { id, quantity } => {
+                write!(f, "object {id}: {quantity:?} out of range")
+            }
+            PredictError::InvalidEgo(q) => write!(f, "ego: invalid {q:?}"),
+            PredictError::InvalidConfig(c) => write!(f, "predictor config: invalid {c:?}"),
+            PredictError::NoModes => write!(f, "supplied modes: none"),
+            PredictError::EmptyPath { mode } => write!(f, "supplied mode {mode}: empty path"),
+            PredictError::InvalidPoint { mode, point } => {
+                write!(f, "supplied mode {mode}: invalid point {point}")
+            }
+            PredictError::InvalidProbability { mode } => {
+                write!(f, "supplied mode {mode}: invalid probability")
+            }
+            PredictError::ZeroProbabilities => write!(f, "supplied modes: all probabilities zero"),
+        }
+    }
+}
+
+#[cfg(feature = "std")]
+impl std::error::Error for PredictError {}
