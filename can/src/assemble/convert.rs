@@ -63,22 +63,34 @@ pub(crate) fn select(
     tf: &Transform,
     sizes: &ClassSizes,
 ) -> heapless::Vec<u8, RADAR_MAX_OBJECTS> {
-    let mut idx: heapless::Vec<u8, RADAR_MAX_OBJECTS> =
-        (0..objects.len().min(RADAR_MAX_OBJECTS) as u8).collect();
-    if idx.len() > MAX_OBJECTS {
-        let mut keys: heapless::Vec<(bool, f32, u8), RADAR_MAX_OBJECTS> = heapless::Vec::new();
-        for s in objects {
-            // Capacity equals idx's, so this cannot fail.
-            let _ = keys.push(relevance_key(&to_object(s, tf, sizes)));
+    let n = objects.len().min(RADAR_MAX_OBJECTS);
+    if n <= MAX_OBJECTS {
+        return (0..n as u8).collect();
+    }
+    let mut keys: heapless::Vec<(bool, f32, u8), RADAR_MAX_OBJECTS> = heapless::Vec::new();
+    for s in objects.iter().take(n) {
+        // Capacity equals n's bound, so this cannot fail.
+        let _ = keys.push(relevance_key(&to_object(s, tf, sizes)));
+    }
+    // Keep an object when fewer than MAX_OBJECTS others rank before it (ties broken by
+    // position in the list, so ranks are distinct). A rank count rather than a sort: it needs
+    // no indexing, so the panic-never check can prove it, and it runs only when the radar
+    // reports more than MAX_OBJECTS objects (at most 100² comparisons).
+    let before = |a: &(bool, f32, u8), b: &(bool, f32, u8)| {
+        a.0.cmp(&b.0)
+            .then(a.1.total_cmp(&b.1))
+            .then(a.2.cmp(&b.2))
+    };
+    let mut idx: heapless::Vec<u8, RADAR_MAX_OBJECTS> = heapless::Vec::new();
+    for (i, ki) in keys.iter().enumerate() {
+        let rank = keys
+            .iter()
+            .enumerate()
+            .filter(|(j, kj)| before(kj, ki).then(j.cmp(&i)) == core::cmp::Ordering::Less)
+            .count();
+        if rank < MAX_OBJECTS {
+            let _ = idx.push(i as u8);
         }
-        idx.sort_unstable_by(|&a, &b| {
-            let (ka, kb) = (keys[usize::from(a)], keys[usize::from(b)]);
-            ka.0.cmp(&kb.0)
-                .then(ka.1.total_cmp(&kb.1))
-                .then(ka.2.cmp(&kb.2))
-        });
-        idx.truncate(MAX_OBJECTS);
-        idx.sort_unstable();
     }
     idx
 }

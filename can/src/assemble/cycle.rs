@@ -124,10 +124,12 @@ impl Cycle {
         if !self.expect_quality {
             return Err(self.extra(ObjectFrame::Quality));
         }
-        let Some(i) = self.slot_of(id) else {
+        // `get_mut`, not indexing: the slot table always points inside `objects`, but the
+        // optimiser cannot prove it, and the panic-never check must find no panic path.
+        let slot = self.slot_of(id);
+        let Some(s) = slot.and_then(|i| self.objects.get_mut(i)) else {
             return Err(self.unknown(id, ObjectFrame::Quality));
         };
-        let s = &mut self.objects[i];
         if s.quality.is_some() {
             return Err(self.duplicate(id, ObjectFrame::Quality));
         }
@@ -143,10 +145,12 @@ impl Cycle {
         if !self.expect_extended {
             return Err(self.extra(ObjectFrame::Extended));
         }
-        let Some(i) = self.slot_of(id) else {
+        // `get_mut`, not indexing: the slot table always points inside `objects`, but the
+        // optimiser cannot prove it, and the panic-never check must find no panic path.
+        let slot = self.slot_of(id);
+        let Some(s) = slot.and_then(|i| self.objects.get_mut(i)) else {
             return Err(self.unknown(id, ObjectFrame::Extended));
         };
-        let s = &mut self.objects[i];
         if s.extended.is_some() {
             return Err(self.duplicate(id, ObjectFrame::Extended));
         }

@@ -366,7 +366,7 @@ impl Assembler {
             return;
         }
         let keep = convert::select(&self.cycle.objects, &self.transform, &self.config.sizes);
-        let truncated = self.cycle.objects.len() - keep.len();
+        let truncated = self.cycle.objects.len().saturating_sub(keep.len());
         if truncated > 0 {
             self.diagnostics.objects_truncated = self
                 .diagnostics
@@ -377,11 +377,12 @@ impl Assembler {
         self.snapshot.time = t;
         self.snapshot.objects.clear();
         for &i in &keep {
-            let o = convert::to_object(
-                &self.cycle.objects[usize::from(i)],
-                &self.transform,
-                &self.config.sizes,
-            );
+            // `select` only returns indices into `objects`; `get` lets the panic-never check
+            // prove this loop has no panic path.
+            let Some(staged) = self.cycle.objects.get(usize::from(i)) else {
+                continue;
+            };
+            let o = convert::to_object(staged, &self.transform, &self.config.sizes);
             // `select` returns at most MAX_OBJECTS indices.
             let _ = self.snapshot.objects.push(o);
         }
