@@ -72,3 +72,22 @@ impl Neg for Vec2 {
         Vec2::new(-self.x, -self.y)
     }
 }
+
+mod aabb;
+mod arc;
+mod polyline;
+
+pub use aabb::Aabb;
+pub use arc::{Arc, MAX_CURVATURE, MAX_LENGTH};
+pub use polyline::{PathFrame, PathProjection};
+
+/// Frenet coordinates of a point relative to a path: arc length `s` from the path's start
+/// along the path, and signed lateral offset `d` (left positive), m.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Frenet {
+    /// Arc length of the nearest point on the path, m. Negative behind the start.
+    pub s: f32,
+    /// Signed lateral offset, m, positive to the left of the direction of travel.
+    pub d: f32,
+}
