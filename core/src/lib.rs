@@ -19,22 +19,32 @@ extern crate std;
 
 pub(crate) mod fmt;
 
+pub mod baseline;
 pub mod capacity;
 pub mod ego;
 pub mod engine;
+pub mod error;
+pub mod field;
 pub mod geometry;
+pub mod grid;
 pub mod mode;
 pub mod object;
 pub mod output;
 pub mod params;
+pub mod predict;
+pub mod risk;
 pub mod time;
+pub mod warn;
 
 pub use capacity::{MAX_MODES, MAX_OBJECTS, MAX_PATH_POINTS};
 pub use ego::{Direction, EgoMotion, VehicleParams};
 pub use engine::Engine;
+pub use error::InputError;
 pub use geometry::Vec2;
 pub use mode::{Mode, Modes, Path};
 pub use object::{DynProp, Object, ObjectClass, Snapshot};
 pub use output::{Level, ObjectRisk, Outputs, Status, Warning, WarningKind, Why};
 pub use params::Params;
+pub use predict::{EgoContext, KinematicConfig, KinematicPredictor, PredictError, Predictor};
 pub use time::Timestamp;
+pub use warn::WarnConfig;

@@ -84,6 +84,10 @@ pub struct ObjectRisk {
     pub why: Why,
     /// The object is in (or its dominant mode enters) the ego's predicted corridor.
     pub in_path: bool,
+    /// F was computed for this object this cycle. The engine computes F for the
+    /// `WarnConfig::max_risk_objects` most threatening objects only; for the others
+    /// `why.f` is 0 and this is false.
+    pub f_evaluated: bool,
 }
 
 /// The engine's outputs for one cycle.
