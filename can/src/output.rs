@@ -213,6 +213,7 @@ mod tests {
                 id: 12,
                 why: o.fcw.why,
                 in_path: true,
+                f_evaluated: true,
             })
             .unwrap();
         o

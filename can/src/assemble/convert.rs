@@ -77,9 +77,7 @@ pub(crate) fn select(
     // no indexing, so the panic-never check can prove it, and it runs only when the radar
     // reports more than MAX_OBJECTS objects (at most 100² comparisons).
     let before = |a: &(bool, f32, u8), b: &(bool, f32, u8)| {
-        a.0.cmp(&b.0)
-            .then(a.1.total_cmp(&b.1))
-            .then(a.2.cmp(&b.2))
+        a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.2.cmp(&b.2))
     };
     let mut idx: heapless::Vec<u8, RADAR_MAX_OBJECTS> = heapless::Vec::new();
     for (i, ki) in keys.iter().enumerate() {

@@ -1,0 +1,216 @@
+//! The scenario generator: a TOML scenario in, the exact ARS408 and vehicle bus traffic out.
+//!
+//! A [`Scenario`] describes the road, the ego's speed profile (its yaw rate follows from the
+//! road and its lateral manoeuvres, so it is consistent by construction), the objects with
+//! their manoeuvres, and the radar (cycle time, noise with a seed, dropped and incomplete
+//! cycles, ID changes). [`Simulation`] integrates the ground truth and emits, per radar cycle,
+//! 0x60A, one 0x60B per object, then 0x60C and 0x60D when enabled, 0.2 ms apart, plus 0x300
+//! and 0x301 every 20 ms, in time order. [`generate`] runs it open loop; a closed-loop test
+//! pulls frames one at a time and imposes the robot driver's braking between them.
+//!
+//! Modelling choices (all deliberate, none from the paper, which has no sensor model):
+//! - Vehicles move in road (Frenet) coordinates, the ego's reference point being its rear axle
+//!   and an object's its centre.
+//! - The reported point is the centre of the object's nearer end (rear of a lead car, front of
+//!   an oncoming one), where a radar's strongest reflections come from; its velocity is taken
+//!   as the centre's (the yaw-rate term over half a car length is below the VrelLat resolution
+//!   for the manoeuvres here).
+//! - VrelLong/VrelLat and ArelLong/ArelLat are object ground values minus ego ground values
+//!   (the rear axle's), rotated into the sensor frame, with no ego-rotation term
+//!   (`/work/shared/docs/ars408.md`).
+//! - Field of view: ARS408-21 far range 250 m at ±9°, near range 70 m at ±45° (configurable).
+//! - Noise is white Gaussian per cycle from a ChaCha8 stream seeded by `sensor.seed`; values
+//!   are then rounded to the signal resolution and clamped to its range (counted in
+//!   [`SimStats::saturations`]).
+//!
+//! The TOML schema is [`Scenario`] and its field types (unknown keys are rejected);
+//! `fixtures/scenarios/*.toml` are commented examples of every feature, and the acceptance
+//! suites (`tests/src/protocols.rs`) build the protocol sweeps as [`Scenario`] values in code.
+//!
+//! Determinism: time is integer microseconds, the truth is stepped in fixed 1 ms steps, and all
+//! randomness comes from seeded ChaCha8 streams, so a scenario reproduces its log bit for bit.
+
+mod frame;
+mod motion;
+mod radar;
+mod road;
+mod sim;
+mod spec;
+mod validate;
+mod wire;
+mod world;
+
+pub use frame::{to_candump_string, write_candump, CanFrame, TimedFrame};
+pub use motion::{BrakePlan, Lateral, Motion};
+pub use radar::Measurement;
+pub use road::{Pose, Road};
+pub use sim::{SimStats, Simulation};
+pub use spec::{
+    ClassSpec, DynPropSpec, EgoSpec, IdChange, LaneChange, NoiseSpec, ObjectSpec, RoadSegment,
+    Scenario, SensorSpec, SpeedChange, Trigger, VehicleSpec, Weave,
+};
+pub use world::{Kinematics, TruthObject, World};
+
+use std::path::Path;
+
+/// Why a scenario could not be loaded or run.
+#[derive(Debug, thiserror::Error)]
+pub enum ScenarioError {
+    /// The file could not be read.
+    #[error("cannot read {path}: {source}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The OS error.
+        source: std::io::Error,
+    },
+    /// The TOML does not parse into a scenario.
+    #[error("scenario TOML: {0}")]
+    Toml(String),
+    /// A value is out of range or a reference does not resolve.
+    #[error("scenario field `{field}`: {reason}")]
+    Invalid {
+        /// Dotted path of the field.
+        field: String,
+        /// What is wrong.
+        reason: String,
+    },
+}
+
+impl Scenario {
+    /// Parses and validates a scenario.
+    pub fn from_toml_str(text: &str) -> Result<Scenario, ScenarioError> {
+        let sc: Scenario = toml::from_str(text).map_err(|e| ScenarioError::Toml(e.to_string()))?;
+        validate::validate(&sc)?;
+        Ok(sc)
+    }
+
+    /// Reads, parses and validates a scenario file.
+    pub fn from_file(path: &Path) -> Result<Scenario, ScenarioError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+            path: path.display().to_string(),
+            source,
+        })?;
+        Self::from_toml_str(&text)
+    }
+}
+
+/// Every frame of a scenario, open loop, in bus order.
+pub fn generate(sc: &Scenario) -> Result<Vec<TimedFrame>, ScenarioError> {
+    Ok(Simulation::new(sc)?.collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const LVS: &str = r#"
+        name = "t"
+        duration = 1.0
+        [ego]
+        speed_kmh = 72.0
+        [[object]]
+        name = "lead"
+        gap = 50.0
+    "#;
+
+    #[test]
+    fn stationary_lead_reads_minus_ego_speed_at_its_range() {
+        let sc = Scenario::from_toml_str(LVS).unwrap();
+        let frames = generate(&sc).unwrap();
+        let general: Vec<_> = frames
+            .iter()
+            .filter(|f| f.frame.raw_id() == 0x60B)
+            .collect();
+        // 1 s at 72 ms from 5 ms: cycles at 5, 77, …, 941 ms.
+        assert_eq!(general.len(), 14);
+        let d = general[0].frame.payload();
+        let dist = wire::general::DIST_LONG.get(d);
+        let vrel = wire::general::VREL_LONG.get(d);
+        // Radar at the bumper, lead's rear 50 m ahead; 5 ms of driving at 20 m/s is 0.1 m.
+        assert!((dist - 49.9).abs() < 0.11, "{dist}");
+        assert!((vrel + 20.0).abs() < 0.13, "{vrel}");
+        assert_eq!(wire::general::DYN_PROP.get_raw(d), 1);
+        let ego = frames.iter().filter(|f| f.frame.raw_id() == 0x300).count();
+        assert_eq!(ego, 50);
+        assert!(frames.windows(2).all(|w| w[0].time_us <= w[1].time_us));
+    }
+
+    #[test]
+    fn same_scenario_same_bytes_and_errors_name_the_field() {
+        let sc = Scenario::from_toml_str(LVS).unwrap();
+        assert_eq!(
+            to_candump_string(&generate(&sc).unwrap()),
+            to_candump_string(&generate(&sc).unwrap())
+        );
+        let bad = LVS.replace("speed_kmh = 72.0", "speed_kmh = -3.0");
+        let err = Scenario::from_toml_str(&bad).unwrap_err().to_string();
+        assert!(err.contains("ego.speed_kmh"), "{err}");
+        let typo = LVS.replace("gap = 50.0", "gap = 50.0\nspeeed_kmh = 3.0");
+        assert!(matches!(
+            Scenario::from_toml_str(&typo),
+            Err(ScenarioError::Toml(_))
+        ));
+    }
+
+    #[test]
+    fn curve_gives_consistent_yaw_rate_and_incomplete_cycles_lose_a_frame() {
+        let text = format!(
+            "{LVS}\n[[road]]\nlength = 5000.0\nradius = 500.0\n[sensor]\nincomplete_cycles = [2]\ndrop_cycles = [4]\n"
+        );
+        let sc = Scenario::from_toml_str(&text).unwrap();
+        let frames = generate(&sc).unwrap();
+        let yaw = frames.iter().find(|f| f.frame.raw_id() == 0x301).unwrap();
+        // 20 m/s on R 500 m: 0.04 rad/s = 2.29 deg/s.
+        let dps = wire::yaw::YAW_RATE.get(yaw.frame.payload());
+        assert!((dps - 2.29).abs() < 0.011, "{dps}");
+        let count = |id| frames.iter().filter(|f| f.frame.raw_id() == id).count();
+        assert_eq!(count(0x60A), 13);
+        assert_eq!(count(0x60B), 12);
+    }
+
+    #[test]
+    fn velocity_convention_has_no_rotation_term_and_follows_the_mounting_yaw() {
+        // Ego turning on R 200 m at 20 m/s (0.1 rad/s) past a parked car on the road ahead:
+        // relative velocity is −v_ego along the ego axis rotated into the sensor frame, with
+        // no ω×r term, so VrelLat stays near 0 for a target almost straight ahead.
+        let text = format!(
+            "{}\n[[road]]\nlength = 5000.0\nradius = 200.0\n",
+            LVS.replace("gap = 50.0", "gap = 10.0")
+        );
+        let sc = Scenario::from_toml_str(&text).unwrap();
+        let frames = generate(&sc).unwrap();
+        let g = frames.iter().find(|f| f.frame.raw_id() == 0x60B).unwrap();
+        let d = g.frame.payload();
+        // Parked 10 m ahead along the arc: at angle θ = s/R off the ego heading, the car's
+        // ground velocity is 0, so VrelLong = −20·cos 0 = −20, VrelLat = 0 exactly.
+        assert!((wire::general::VREL_LONG.get(d) + 20.0).abs() < 0.13);
+        assert!(wire::general::VREL_LAT.get(d).abs() < 0.13);
+        // The same car seen by a radar yawed 10° to the left: the −20 m/s rotates by −10°.
+        let yawed = format!("{text}\n[vehicle]\nradar_yaw_deg = 10.0\n");
+        let sc = Scenario::from_toml_str(&yawed).unwrap();
+        let frames = generate(&sc).unwrap();
+        let g = frames.iter().find(|f| f.frame.raw_id() == 0x60B).unwrap();
+        let d = g.frame.payload();
+        let (s10, c10) = 10f64.to_radians().sin_cos();
+        assert!((wire::general::VREL_LONG.get(d) + 20.0 * c10).abs() < 0.13);
+        assert!((wire::general::VREL_LAT.get(d) - 20.0 * s10).abs() < 0.13);
+    }
+
+    #[test]
+    fn id_change_gives_the_track_a_new_id() {
+        let text = format!("{LVS}\n[[sensor.id_change]]\nobject = \"lead\"\nat = 0.5\n");
+        let sc = Scenario::from_toml_str(&text).unwrap();
+        let ids: Vec<u8> = generate(&sc)
+            .unwrap()
+            .iter()
+            .filter(|f| f.frame.raw_id() == 0x60B)
+            .map(|f| f.frame.payload()[0])
+            .collect();
+        assert_eq!(ids.first(), Some(&0));
+        assert_eq!(ids.last(), Some(&1));
+        let bad = format!("{LVS}\n[[sensor.id_change]]\nobject = \"nobody\"\nat = 0.5\n");
+        let err = Scenario::from_toml_str(&bad).unwrap_err().to_string();
+        assert!(err.contains("sensor.id_change[0].object"), "{err}");
+    }
+}

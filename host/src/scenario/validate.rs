@@ -1,0 +1,207 @@
+//! Scenario checks: every number finite and in a range the generator and the ARS408 signals
+//! can represent, every reference resolvable. Each error names the field.
+
+use super::spec::{LaneChange, Scenario, SpeedChange, Trigger, Weave};
+use super::ScenarioError;
+
+fn bad(field: impl Into<String>, reason: impl Into<String>) -> ScenarioError {
+    ScenarioError::Invalid {
+        field: field.into(),
+        reason: reason.into(),
+    }
+}
+
+fn range(field: &str, x: f64, lo: f64, hi: f64) -> Result<(), ScenarioError> {
+    if x.is_finite() && x >= lo && x <= hi {
+        Ok(())
+    } else {
+        Err(bad(field, format!("{x} is outside {lo}…{hi}")))
+    }
+}
+
+fn trigger(field: &str, t: &Trigger, gap_allowed: bool) -> Result<(), ScenarioError> {
+    match (t.at, t.gap_below) {
+        (Some(at), None) => range(&format!("{field}.at"), at, 0.0, 3600.0),
+        (None, Some(g)) if gap_allowed => range(&format!("{field}.gap_below"), g, -1000.0, 1000.0),
+        (None, Some(_)) => Err(bad(field, "gap_below has no meaning for the ego")),
+        _ => Err(bad(field, "needs exactly one of `at` and `gap_below`")),
+    }
+}
+
+fn speed_changes(field: &str, list: &[SpeedChange], gap: bool) -> Result<(), ScenarioError> {
+    for (i, c) in list.iter().enumerate() {
+        let f = format!("{field}.speed_change[{i}]");
+        trigger(&format!("{f}.trigger"), &c.trigger, gap)?;
+        range(&format!("{f}.accel"), c.accel, -15.0, 15.0)?;
+        if c.accel == 0.0 {
+            return Err(bad(format!("{f}.accel"), "must not be 0"));
+        }
+        if let Some(j) = c.jerk {
+            range(&format!("{f}.jerk"), j, 0.01, 1000.0)?;
+        }
+        if let Some(v) = c.target_speed_kmh {
+            range(&format!("{f}.target_speed_kmh"), v, 0.0, 300.0)?;
+        }
+    }
+    Ok(())
+}
+
+fn lane_changes(field: &str, list: &[LaneChange], gap: bool) -> Result<(), ScenarioError> {
+    for (i, c) in list.iter().enumerate() {
+        let f = format!("{field}.lane_change[{i}]");
+        trigger(&format!("{f}.trigger"), &c.trigger, gap)?;
+        range(&format!("{f}.offset"), c.offset, -20.0, 20.0)?;
+        range(
+            &format!("{f}.peak_lateral_speed"),
+            c.peak_lateral_speed,
+            0.05,
+            10.0,
+        )?;
+    }
+    Ok(())
+}
+
+fn weave(field: &str, w: &Option<Weave>) -> Result<(), ScenarioError> {
+    if let Some(w) = w {
+        range(&format!("{field}.weave.amplitude"), w.amplitude, 0.0, 5.0)?;
+        range(&format!("{field}.weave.period"), w.period, 0.5, 600.0)?;
+        range(
+            &format!("{field}.weave.phase_deg"),
+            w.phase_deg,
+            -360.0,
+            360.0,
+        )?;
+    }
+    Ok(())
+}
+
+/// Checks a scenario.
+pub fn validate(sc: &Scenario) -> Result<(), ScenarioError> {
+    range("duration", sc.duration, 0.001, 3600.0)?;
+    let v = &sc.vehicle;
+    range("vehicle.wheelbase", v.wheelbase, 0.5, 10.0)?;
+    range("vehicle.length", v.length, 1.0, 25.0)?;
+    range("vehicle.width", v.width, 0.5, 3.0)?;
+    range("vehicle.front_overhang", v.front_overhang, 0.0, 25.0)?;
+    range("vehicle.mass", v.mass, 100.0, 60_000.0)?;
+    range("vehicle.radar_x", v.radar_x, -25.0, 25.0)?;
+    range("vehicle.radar_y", v.radar_y, -3.0, 3.0)?;
+    range("vehicle.radar_yaw_deg", v.radar_yaw_deg, -180.0, 180.0)?;
+    if v.sensor_id > 7 {
+        return Err(bad(
+            "vehicle.sensor_id",
+            format!("{} is outside 0…7", v.sensor_id),
+        ));
+    }
+    for (i, r) in sc.road.iter().enumerate() {
+        range(&format!("road[{i}].length"), r.length, 0.0, 100_000.0)?;
+        if r.radius != 0.0 {
+            range(&format!("road[{i}].radius"), r.radius.abs(), 10.0, 1e7)?;
+        }
+    }
+    range("ego.speed_kmh", sc.ego.speed_kmh, 0.0, 300.0)?;
+    range("ego.lateral_offset", sc.ego.lateral_offset, -50.0, 50.0)?;
+    range(
+        "ego.yaw_rate_bias_dps",
+        sc.ego.yaw_rate_bias_dps,
+        -30.0,
+        30.0,
+    )?;
+    range(
+        "ego.yaw_rate_noise_dps",
+        sc.ego.yaw_rate_noise_dps,
+        0.0,
+        30.0,
+    )?;
+    range("ego.speed_noise", sc.ego.speed_noise, 0.0, 10.0)?;
+    speed_changes("ego", &sc.ego.speed_change, false)?;
+    lane_changes("ego", &sc.ego.lane_change, false)?;
+    weave("ego", &sc.ego.weave)?;
+    for (i, o) in sc.objects.iter().enumerate() {
+        let f = format!("object[{i}]");
+        if sc.objects[..i].iter().any(|p| p.name == o.name) {
+            return Err(bad(
+                format!("{f}.name"),
+                format!("`{}` is used twice", o.name),
+            ));
+        }
+        range(&format!("{f}.gap"), o.gap, -1000.0, 1000.0)?;
+        range(
+            &format!("{f}.lateral_offset"),
+            o.lateral_offset,
+            -200.0,
+            200.0,
+        )?;
+        range(&format!("{f}.speed_kmh"), o.speed_kmh, 0.0, 300.0)?;
+        range(&format!("{f}.length"), o.length, 0.1, 50.0)?;
+        range(&format!("{f}.width"), o.width, 0.1, 50.0)?;
+        range(&format!("{f}.rcs"), o.rcs, -64.0, 63.5)?;
+        if o.prob_exist > 7 {
+            return Err(bad(
+                format!("{f}.prob_exist"),
+                format!("{} is outside 0…7", o.prob_exist),
+            ));
+        }
+        speed_changes(&f, &o.speed_change, true)?;
+        lane_changes(&f, &o.lane_change, true)?;
+        weave(&f, &o.weave)?;
+    }
+    let s = &sc.sensor;
+    range("sensor.cycle_ms", s.cycle_ms, 10.0, 1000.0)?;
+    range(
+        "sensor.cycle_jitter_ms",
+        s.cycle_jitter_ms,
+        0.0,
+        s.cycle_ms * 0.25,
+    )?;
+    range("sensor.ego_period_ms", s.ego_period_ms, 1.0, 1000.0)?;
+    range("sensor.incomplete_rate", s.incomplete_rate, 0.0, 1.0)?;
+    range("sensor.max_range", s.max_range, 1.0, 1000.0)?;
+    range("sensor.near_range", s.near_range, 0.0, 1000.0)?;
+    range("sensor.far_half_angle_deg", s.far_half_angle_deg, 0.0, 90.0)?;
+    range(
+        "sensor.near_half_angle_deg",
+        s.near_half_angle_deg,
+        0.0,
+        90.0,
+    )?;
+    let n = &s.noise;
+    for (name, x) in [
+        ("dist_long", n.dist_long),
+        ("dist_lat", n.dist_lat),
+        ("vrel_long", n.vrel_long),
+        ("vrel_lat", n.vrel_lat),
+        ("arel", n.arel),
+    ] {
+        range(&format!("sensor.noise.{name}"), x, 0.0, 10.0)?;
+    }
+    if s.interface_version > 15 {
+        return Err(bad("sensor.interface_version", "is outside 0…15"));
+    }
+    // 500 kbit/s carries one 8-byte frame per ~0.25 ms; spacing beyond 1 ms would stretch a
+    // 20-object cycle past the next one.
+    if !(1..=1000).contains(&s.frame_spacing_us) {
+        return Err(bad(
+            "sensor.frame_spacing_us",
+            format!("{} is outside 1…1000", s.frame_spacing_us),
+        ));
+    }
+    for (i, g) in s.ego_gaps.iter().enumerate() {
+        if !(g[0].is_finite() && g[1].is_finite() && g[0] <= g[1]) {
+            return Err(bad(
+                format!("sensor.ego_gaps[{i}]"),
+                "needs finite from ≤ to",
+            ));
+        }
+    }
+    for (i, c) in s.id_change.iter().enumerate() {
+        if !sc.objects.iter().any(|o| o.name == c.object) {
+            return Err(bad(
+                format!("sensor.id_change[{i}].object"),
+                format!("no object named `{}`", c.object),
+            ));
+        }
+        range(&format!("sensor.id_change[{i}].at"), c.at, 0.0, 3600.0)?;
+    }
+    Ok(())
+}

@@ -1,0 +1,186 @@
+#!/usr/bin/env bash
+# Runs every test of the project, in order, and installs what it needs on a fresh Debian
+# machine (as root): apt packages, the thumb target, and the Python oracles.
+#
+# Each stage prints `=== stage: NAME ===` and then exactly one of PASS/FAIL/SKIPPED; the last
+# line is `N passed, N failed, N skipped`. The exit status is 0 only when nothing failed.
+# A stage is SKIPPED only when a prerequisite could truly not be installed (or, for now, when
+# its script does not exist yet); a stage that could have run but did not is a failure.
+set -euo pipefail
+
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+passed=0
+failed=0
+skipped=0
+failed_names=()
+SKIP_FILE=$(mktemp)
+trap 'rm -f "$SKIP_FILE"' EXIT
+
+# A stage calls `skip "why"` to end itself as SKIPPED.
+skip() {
+    echo "$*" >"$SKIP_FILE"
+    exit 77
+}
+
+# Runs a stage function in a subshell with errexit really on: `set -e` is ignored inside
+# `if`/`||` contexts, so the status is collected with errexit off around a plain call.
+stage() {
+    local name=$1
+    shift
+    echo "=== stage: $name ==="
+    : >"$SKIP_FILE"
+    local start rc
+    start=$(date +%s)
+    set +e
+    (
+        set -euo pipefail
+        "$@"
+    )
+    rc=$?
+    set -e
+    local took=$(($(date +%s) - start))
+    if [ "$rc" -eq 0 ]; then
+        echo "PASS: $name (${took} s)"
+        passed=$((passed + 1))
+    elif [ "$rc" -eq 77 ]; then
+        echo "SKIPPED: $(cat "$SKIP_FILE")"
+        skipped=$((skipped + 1))
+    else
+        echo "FAIL: $name (exit $rc, ${took} s)"
+        failed=$((failed + 1))
+        failed_names+=("$name")
+    fi
+}
+
+# Runs a stage's script if it exists. Missing scripts are reported as SKIPPED for now; the
+# lead turns that into a failure once every script has landed.
+# A script that prints its own `SKIPPED: <why>` line and exits 0 (the HIL and firmware
+# scripts do when their emulator is missing) is reported as skipped, not passed.
+run_script() {
+    local script=$1
+    shift
+    if [ ! -e "$script" ]; then
+        skip "$script not present"
+    fi
+    local log
+    log=$(mktemp)
+    bash "$script" "$@" 2>&1 | tee "$log" | sed -u '/^SKIPPED: /d'
+    local why
+    why=$(grep -m1 '^SKIPPED: ' "$log" | sed 's/^SKIPPED: //' || true)
+    rm -f "$log"
+    if [ -n "$why" ]; then
+        skip "$why"
+    fi
+}
+
+# ---------------------------------------------------------------------------------------------
+# Prerequisites. Debian's apt resolver fails on this project's package set when it is given in
+# one command (a backports qemu-utils conflicts), so each package is installed on its own.
+APT_PACKAGES=(qemu-system-arm qemu-system-x86 busybox-static can-utils cpio)
+
+have_pkg() {
+    dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "install ok installed"
+}
+
+prerequisites() {
+    local problems=()
+    local need=()
+    for p in "${APT_PACKAGES[@]}"; do
+        have_pkg "$p" || need+=("$p")
+    done
+    if [ ${#need[@]} -gt 0 ]; then
+        if [ "$(id -u)" -ne 0 ] || ! command -v apt-get >/dev/null; then
+            problems+=("apt packages ${need[*]} missing and not root on apt")
+        else
+            export DEBIAN_FRONTEND=noninteractive
+            apt-get update -qq || problems+=("apt-get update failed")
+            for p in "${need[@]}"; do
+                apt-get install -y -qq "$p" >/dev/null || problems+=("apt-get install $p failed")
+            done
+        fi
+    fi
+    if command -v rustup >/dev/null; then
+        rustup target list --installed | grep -qx thumbv7em-none-eabihf ||
+            rustup target add thumbv7em-none-eabihf || problems+=("rustup target add failed")
+    else
+        problems+=("rustup not found")
+    fi
+    if ! python3 -c 'import cantools, numpy' 2>/dev/null; then
+        # Debian marks its system Python externally managed; the flag is only needed there.
+        python3 -m pip install -q cantools numpy ||
+            python3 -m pip install -q --break-system-packages cantools numpy ||
+            problems+=("pip install cantools numpy failed")
+    fi
+    if [ ${#problems[@]} -gt 0 ]; then
+        printf '  %s\n' "${problems[@]}"
+        exit 1
+    fi
+}
+
+# The stages below check their own tools again, so a prerequisite that could not be installed
+# skips only the stages that need it.
+need_cmd() {
+    command -v "$1" >/dev/null || skip "$2: $1 could not be installed"
+}
+
+fmt_check() { cargo fmt --all --check; }
+clippy() { cargo clippy --workspace --all-targets -- -D warnings; }
+# --no-fail-fast: one failing suite must not hide the results of the others.
+unit_and_integration() { cargo test --workspace --no-fail-fast; }
+
+thumb_build() {
+    rustup target list --installed | grep -qx thumbv7em-none-eabihf ||
+        skip "thumb build: the thumbv7em-none-eabihf target could not be installed"
+    # A debug build is enough to prove nothing links std; the panic-never check builds the
+    # optimised image itself, so the slow fat-LTO release build is not paid twice.
+    cargo build -p edrf-core -p edrf-can --target thumbv7em-none-eabihf
+}
+
+panic_never() {
+    rustup target list --installed | grep -qx thumbv7em-none-eabihf ||
+        skip "panic-never: the thumbv7em-none-eabihf target could not be installed"
+    run_script tests/panic-never/check.sh
+}
+
+cantools_check() {
+    python3 -c 'import cantools' 2>/dev/null || skip "cantools check: cantools could not be installed"
+    [ -e can/scripts/cantools_check.py ] || skip "can/scripts/cantools_check.py not present"
+    python3 can/scripts/cantools_check.py
+}
+
+numpy_reference() {
+    python3 -c 'import numpy' 2>/dev/null || skip "NumPy reference: numpy could not be installed"
+    run_script tests/reference/run.sh
+}
+
+hil() {
+    need_cmd qemu-system-x86_64 "HIL"
+    need_cmd candump "HIL"
+    run_script tests/hil/run.sh
+}
+
+firmware() {
+    need_cmd qemu-system-arm "firmware"
+    run_script tests/firmware/run.sh
+}
+
+# The prerequisites step is reported like a stage so a broken install is visible, but a stage
+# that could still run afterwards is not skipped because of it.
+stage "prerequisites" prerequisites
+stage "cargo fmt --check" fmt_check
+stage "cargo clippy -D warnings" clippy
+stage "cargo test --workspace" unit_and_integration
+stage "thumb build (edrf-core, edrf-can)" thumb_build
+stage "panic-never check" panic_never
+stage "cantools cross-check" cantools_check
+stage "NumPy reference check" numpy_reference
+stage "HIL (SocketCAN in a VM)" hil
+stage "firmware (Cortex-M7 under qemu)" firmware
+
+echo
+if [ "$failed" -gt 0 ]; then
+    echo "failed stages: ${failed_names[*]}"
+fi
+echo "$passed passed, $failed failed, $skipped skipped"
+[ "$failed" -eq 0 ]
