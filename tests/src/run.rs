@@ -1,0 +1,210 @@
+//! Running a scenario through the ECU, open loop or with the Euro NCAP robot driver.
+
+use crate::ecu::{Cycle, Ecu, Kind};
+use edrf_core::{Level, Outputs, Timestamp};
+use edrf_host::scenario::{BrakePlan, Scenario, ScenarioError, Simulation, World};
+
+/// The Euro NCAP robot driver (AEB C2C test protocol v4.3.1): throttle released 1.0 s after
+/// the FCW, braking from 1.2 s, reaching −4 m/s² within 0.2 s.
+pub const ROBOT: BrakePlan = BrakePlan {
+    release_at: 1.0,
+    brake_at: 1.2,
+    decel: 4.0,
+    ramp: 0.2,
+};
+
+/// Ground truth about the suite's target object at one moment.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Truth {
+    /// Scenario time, s.
+    pub t: f64,
+    /// Free space from the ego's bumper, m.
+    pub gap: f64,
+    /// Closing speed, m/s.
+    pub closing: f64,
+    /// Lateral offset of the target's centreline from the ego's, m.
+    pub lateral: f64,
+    /// Constant-velocity TTC, s (`None` when not closing).
+    pub ttc_cv: Option<f64>,
+    /// Time to contact if nobody reacts, with the scripted accelerations, s.
+    pub ttc_true: Option<f64>,
+    /// Ego speed, m/s.
+    pub ego_speed: f64,
+}
+
+fn truth(world: &World, target: usize, with_true_ttc: bool) -> Truth {
+    let gap = world.gap(target);
+    let closing = world.closing_speed(target);
+    Truth {
+        t: world.t(),
+        gap,
+        closing,
+        lateral: world.lateral_offset(target),
+        ttc_cv: (closing > 0.0 && gap > 0.0).then(|| gap / closing),
+        ttc_true: if with_true_ttc {
+            world.time_to_contact(target, 12.0)
+        } else {
+            None
+        },
+        ego_speed: world.ego.v,
+    }
+}
+
+/// A level change of one warning.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Onset {
+    /// ECU time of the step, s.
+    pub t: f64,
+    /// The object it names.
+    pub object: Option<u8>,
+    /// The radar ID of the suite's target then.
+    pub target_id: Option<u8>,
+    /// The target's truth then.
+    pub truth: Truth,
+}
+
+impl Onset {
+    /// The warning names the suite's target.
+    pub fn names_target(&self) -> bool {
+        self.object.is_some() && self.object == self.target_id
+    }
+}
+
+/// Everything a suite judges.
+#[derive(Clone, Debug, Default)]
+pub struct Run {
+    /// Engine steps.
+    pub cycles: u32,
+    /// Steps on dropped cycles.
+    pub dropped: u32,
+    /// 0x60A frames on the bus (cycles the radar started).
+    pub cycles_on_bus: u32,
+    /// First FCW caution.
+    pub fcw_caution: Option<Onset>,
+    /// First FCW warning.
+    pub fcw_warning: Option<Onset>,
+    /// First cut-in caution.
+    pub cut_in_caution: Option<Onset>,
+    /// First cut-in warning.
+    pub cut_in_warning: Option<Onset>,
+    /// Steps with any warning at caution (either kind).
+    pub caution_cycles: u32,
+    /// Steps with any warning at warning level.
+    pub warning_cycles: u32,
+    /// Off → caution-or-above transitions, both kinds.
+    pub caution_events: u32,
+    /// → warning transitions, both kinds.
+    pub warning_events: u32,
+    /// Objects in the warner's per-object outputs, summed over steps (shows the radar saw the
+    /// scene at all).
+    pub objects_seen: u64,
+    /// Contact with the target: time and impact speed, km/h.
+    pub impact: Option<(f64, f64)>,
+    /// The target's truth at each step (time, gap, lateral…).
+    pub trace: Vec<(Truth, Level, Level)>,
+}
+
+/// How to run.
+#[derive(Clone, Copy, Debug)]
+pub struct Options {
+    /// Warner.
+    pub kind: Kind,
+    /// Index of the object the suite is about.
+    pub target: usize,
+    /// The robot driver reacts to the FCW.
+    pub robot: bool,
+    /// Stop at the first contact with the target.
+    pub stop_at_contact: bool,
+    /// Compute the time to contact (costly) at warning onsets.
+    pub true_ttc: bool,
+}
+
+fn onset(c: &Cycle, sim: &Simulation, target: usize, tt: bool, obj: Option<u8>) -> Onset {
+    let w = sim.world();
+    Onset {
+        t: c.now.as_micros() as f64 * 1e-6,
+        object: obj,
+        target_id: sim.radar_id(target),
+        truth: truth(w, target, tt),
+    }
+}
+
+fn note(out: &Outputs, prev: (Level, Level), run: &mut Run) {
+    for (now, before) in [(out.fcw.level, prev.0), (out.cut_in.level, prev.1)] {
+        match now {
+            Level::Caution => run.caution_cycles += 1,
+            Level::Warning => run.warning_cycles += 1,
+            Level::Off => {}
+        }
+        if now >= Level::Caution && before == Level::Off {
+            run.caution_events += 1;
+        }
+        if now == Level::Warning && before != Level::Warning {
+            run.warning_events += 1;
+        }
+    }
+}
+
+/// Runs `sc` through the ECU.
+pub fn run(sc: &Scenario, opt: Options) -> Result<Run, ScenarioError> {
+    let mut sim = Simulation::new(sc)?;
+    let mut ecu = Ecu::new(opt.kind, &sc.vehicle);
+    let mut run = Run::default();
+    let mut prev = (Level::Off, Level::Off);
+    let has_target = opt.target < sc.objects.len();
+    while let Some(tf) = sim.next_frame() {
+        if tf.frame.raw_id() == 0x60A + 0x10 * u16::from(sc.vehicle.sensor_id) {
+            run.cycles_on_bus += 1;
+        }
+        let now = Timestamp::from_micros(tf.time_us - sc.start_time_us);
+        for c in ecu.push(&tf.frame, now) {
+            run.cycles += 1;
+            run.dropped += u32::from(c.dropped);
+            let out = &c.outputs;
+            run.objects_seen += out.objects.len() as u64;
+            note(out, prev, &mut run);
+            let mut brake = None;
+            if has_target {
+                let w = sim.world();
+                let (f, k) = (out.fcw.level, out.cut_in.level);
+                if f >= Level::Caution && run.fcw_caution.is_none() {
+                    run.fcw_caution =
+                        Some(onset(&c, &sim, opt.target, opt.true_ttc, out.fcw.object));
+                }
+                if f == Level::Warning && run.fcw_warning.is_none() {
+                    run.fcw_warning =
+                        Some(onset(&c, &sim, opt.target, opt.true_ttc, out.fcw.object));
+                    if opt.robot {
+                        let t = c.now.as_micros() as f64 * 1e-6;
+                        brake = Some(BrakePlan {
+                            release_at: t + ROBOT.release_at,
+                            brake_at: t + ROBOT.brake_at,
+                            ..ROBOT
+                        });
+                    }
+                }
+                if k >= Level::Caution && run.cut_in_caution.is_none() {
+                    run.cut_in_caution =
+                        Some(onset(&c, &sim, opt.target, false, out.cut_in.object));
+                }
+                if k == Level::Warning && run.cut_in_warning.is_none() {
+                    run.cut_in_warning =
+                        Some(onset(&c, &sim, opt.target, false, out.cut_in.object));
+                }
+                run.trace.push((truth(w, opt.target, false), f, k));
+            }
+            prev = (out.fcw.level, out.cut_in.level);
+            if let Some(plan) = brake {
+                sim.brake_ego(plan);
+            }
+        }
+        if has_target && run.impact.is_none() && sim.world().in_contact(opt.target) {
+            let w = sim.world();
+            run.impact = Some((w.t(), (w.closing_speed(opt.target) * 3.6).max(0.0)));
+            if opt.stop_at_contact {
+                break;
+            }
+        }
+    }
+    Ok(run)
+}

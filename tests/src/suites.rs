@@ -1,0 +1,388 @@
+//! The acceptance suites as data: each returns one [`Row`] per scenario, judged the same way
+//! for the EDRF engine and the baseline, so the tests and the scorecard cannot disagree.
+
+use crate::ecu::Kind;
+use crate::protocols::{self, CutIn, Nhtsa, CUT_IN_SETTLE};
+use crate::run::{run, Options, Run, Truth};
+use edrf_host::scenario::Scenario;
+
+/// One scenario's result.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Row {
+    /// Suite.
+    pub suite: &'static str,
+    /// Scenario.
+    pub name: String,
+    /// Required warning time (TTC at the warning, or for a cut-in the time before the target
+    /// is 0.3 m inside the lane), s.
+    pub required: Option<f64>,
+    /// Achieved: the same quantity at the first `warning`, s.
+    pub achieved: Option<f64>,
+    /// Impact speed with the robot driver, km/h (0 = avoided).
+    pub impact_kmh: Option<f64>,
+    /// Warning onsets (either kind).
+    pub warnings: u32,
+    /// Caution onsets (either kind).
+    pub cautions: u32,
+    /// The row meets its requirement.
+    pub pass: bool,
+    /// The row is only reported, not required.
+    pub informative: bool,
+    /// Extra explanation.
+    pub note: String,
+}
+
+impl Row {
+    /// Achieved minus required, s.
+    pub fn lead(&self) -> Option<f64> {
+        Some(self.achieved? - self.required?)
+    }
+}
+
+fn opts(kind: Kind, robot: bool, true_ttc: bool) -> Options {
+    Options {
+        kind,
+        target: 0,
+        robot,
+        stop_at_contact: true,
+        true_ttc,
+    }
+}
+
+fn must(sc: &Scenario, o: Options) -> Run {
+    // Scenarios here are built by code under test review; an invalid one is a harness bug.
+    run(sc, o).unwrap_or_else(|e| panic!("scenario {}: {e}", sc.name))
+}
+
+/// NHTSA LVS/LVM/LVD, 7 trials each.
+pub fn nhtsa(kind: Kind) -> Vec<Row> {
+    let mut rows = Vec::new();
+    for test in [Nhtsa::Lvs, Nhtsa::Lvm, Nhtsa::Lvd] {
+        for trial in 0..7 {
+            let sc = protocols::nhtsa(test, trial);
+            let r = must(&sc, opts(kind, false, test == Nhtsa::Lvd));
+            let achieved = r.fcw_warning.and_then(|w| {
+                if test == Nhtsa::Lvd {
+                    w.truth.ttc_true
+                } else {
+                    w.truth.ttc_cv
+                }
+            });
+            let req = test.required_ttc();
+            rows.push(Row {
+                suite: "NHTSA FCW",
+                name: sc.name.clone(),
+                required: Some(req),
+                achieved,
+                impact_kmh: None,
+                warnings: r.warning_events,
+                cautions: r.caution_events,
+                pass: achieved.is_some_and(|a| a >= req)
+                    && r.fcw_warning.is_some_and(|w| w.names_target()),
+                informative: false,
+                note: if test == Nhtsa::Lvd {
+                    "TTC with the lead's deceleration".into()
+                } else {
+                    String::new()
+                },
+            });
+        }
+    }
+    rows
+}
+
+fn ccr_row(suite: &'static str, sc: &Scenario, kind: Kind, informative: bool) -> Row {
+    let r = must(sc, opts(kind, true, false));
+    let impact = r.impact.map_or(0.0, |(_, v)| v);
+    let ttc = r.fcw_warning.and_then(|w| w.truth.ttc_cv);
+    Row {
+        suite,
+        name: sc.name.clone(),
+        required: None,
+        achieved: ttc,
+        impact_kmh: Some(impact),
+        warnings: r.warning_events,
+        cautions: r.caution_events,
+        pass: impact < 5.0 && r.fcw_warning.is_some_and(|w| w.names_target()),
+        informative,
+        note: if r.fcw_warning.is_none() {
+            "no FCW".into()
+        } else {
+            String::new()
+        },
+    }
+}
+
+/// Required TTC at the warning for full avoidance by the robot driver, s: 1.2 s at constant
+/// speed, a 0.2 s ramp to −4 m/s², then −4 m/s² to standstill relative to the target.
+pub fn ccr_required_ttc(closing: f64) -> f64 {
+    let ramp_loss = 0.5 * 4.0 * 0.2;
+    let v1 = closing - ramp_loss;
+    let dist = closing * 1.2 + (closing * 0.2 - 4.0 * 0.04 / 6.0) + v1 * v1 / 8.0;
+    dist / closing
+}
+
+/// Euro NCAP CCRs FCW: 55–80 km/h × overlaps −50, −75, 100, +75, +50 %.
+pub fn ccrs(kind: Kind) -> Vec<Row> {
+    let mut rows = Vec::new();
+    let mut seed = 0;
+    for kmh in [55.0, 60.0, 65.0, 70.0, 75.0, 80.0] {
+        for ov in [-50.0, -75.0, 100.0, 75.0, 50.0] {
+            seed += 1;
+            let sc = protocols::ccr(&format!("ccrs_{kmh:.0}_{ov:+.0}"), kmh, 0.0, ov, seed);
+            let mut row = ccr_row("Euro NCAP CCRs", &sc, kind, false);
+            row.required = Some(ccr_required_ttc(sc.ego.speed_kmh / 3.6));
+            rows.push(row);
+        }
+    }
+    rows
+}
+
+/// Euro NCAP CCRm (30–80 km/h towards 20 km/h, 130 towards 70) and CCRb.
+pub fn ccrm_ccrb(kind: Kind) -> Vec<Row> {
+    let mut rows = Vec::new();
+    let mut points: Vec<(f64, f64)> = [30.0, 40.0, 50.0, 60.0, 70.0, 80.0]
+        .iter()
+        .map(|k| (*k, 20.0))
+        .collect();
+    points.push((130.0, 70.0));
+    for (k, (ego, target)) in points.iter().enumerate() {
+        let sc = protocols::ccr(
+            &format!("ccrm_{ego:.0}_to_{target:.0}"),
+            *ego,
+            *target,
+            100.0,
+            100 + k as u64,
+        );
+        let mut row = ccr_row("Euro NCAP CCRm", &sc, kind, false);
+        row.required = Some(ccr_required_ttc(
+            (sc.ego.speed_kmh - sc.objects[0].speed_kmh) / 3.6,
+        ));
+        rows.push(row);
+    }
+    for (k, (gap, decel)) in [(12.0, 2.0), (12.0, 6.0), (40.0, 2.0), (40.0, 6.0)]
+        .iter()
+        .enumerate()
+    {
+        let sc = protocols::ccrb(*gap, *decel, 200 + k as u64);
+        let r = must(&sc, opts(kind, true, true));
+        let impact = r.impact.map_or(0.0, |(_, v)| v);
+        rows.push(Row {
+            suite: "Euro NCAP CCRb",
+            name: sc.name.clone(),
+            required: None,
+            achieved: r.fcw_warning.and_then(|w| w.truth.ttc_true),
+            impact_kmh: Some(impact),
+            warnings: r.warning_events,
+            cautions: r.caution_events,
+            // Reported, not required to be green; a hard-braking lead must still be warned of.
+            pass: r.fcw_warning.is_some(),
+            informative: true,
+            note: "TTC with the lead's deceleration".into(),
+        });
+    }
+    rows
+}
+
+fn interpolate(trace: &[(Truth, edrf_core::Level, edrf_core::Level)], t: f64) -> Option<Truth> {
+    let i = trace.iter().position(|(tr, _, _)| tr.t >= t)?;
+    if i == 0 {
+        return Some(trace[0].0);
+    }
+    let (a, b) = (trace[i - 1].0, trace[i].0);
+    let u = ((t - a.t) / (b.t - a.t)).clamp(0.0, 1.0);
+    let l = |x: f64, y: f64| x + u * (y - x);
+    Some(Truth {
+        t,
+        gap: l(a.gap, b.gap),
+        closing: l(a.closing, b.closing),
+        lateral: l(a.lateral, b.lateral),
+        ttc_cv: None,
+        ttc_true: None,
+        ego_speed: l(a.ego_speed, b.ego_speed),
+    })
+}
+
+/// The cut-in sweep points: the UN R157 space extended to 130 km/h. Sides alternate from
+/// point to point, so both are covered at half the cost of running every point twice (the
+/// generator is mirror-symmetric, and so should an engine be).
+pub fn cut_in_points() -> Vec<CutIn> {
+    let mut v = Vec::new();
+    for ego_kmh in [60.0, 100.0, 130.0] {
+        for dv_kmh in [-10.0, -30.0, -50.0, 10.0] {
+            for trigger_gap in [10.0, 30.0, 60.0] {
+                for v_lat in [0.5, 1.5, 3.0] {
+                    let side = if v.len() % 2 == 0 { 1.0 } else { -1.0 };
+                    v.push(CutIn {
+                        ego_kmh,
+                        dv_kmh,
+                        trigger_gap,
+                        v_lat,
+                        side,
+                    });
+                }
+            }
+        }
+    }
+    v
+}
+
+/// Cut-in: critical (at 0.3 m inside, TTC < 3 s or required deceleration > 3 m/s²) must warn
+/// by then; non-critical (target faster, or TTC ≥ 8 s with required deceleration < 1 m/s²)
+/// must not warn; the rest is reported.
+pub fn cut_in(kind: Kind, points: &[CutIn]) -> Vec<Row> {
+    let mut rows = Vec::new();
+    for (k, p) in points.iter().enumerate() {
+        let sc = p.scenario(300 + k as u64);
+        let r = must(
+            &sc,
+            Options {
+                stop_at_contact: false,
+                ..opts(kind, false, false)
+            },
+        );
+        let t_in = CUT_IN_SETTLE + p.time_to_inside(1.8);
+        let Some(at_in) = interpolate(&r.trace, t_in) else {
+            continue;
+        };
+        if at_in.gap <= 0.0 {
+            // The target's near end is already behind the ego's bumper when it enters: not a
+            // cut-in ahead of the ego.
+            continue;
+        }
+        let ttc = (at_in.closing > 0.0).then(|| at_in.gap / at_in.closing);
+        let req_decel = if at_in.closing > 0.0 {
+            at_in.closing * at_in.closing / (2.0 * at_in.gap)
+        } else {
+            0.0
+        };
+        let critical = ttc.is_some_and(|t| t < 3.0) || req_decel > 3.0;
+        let benign = at_in.closing <= 0.0 || (ttc.is_some_and(|t| t >= 8.0) && req_decel < 1.0);
+        let warned = r
+            .cut_in_warning
+            .filter(|w| w.names_target())
+            .map(|w| t_in - w.t);
+        let fcw = r.fcw_warning.map_or(String::new(), |w| {
+            format!("; FCW warning {:+.2} s", t_in - w.t)
+        });
+        let (pass, informative, note) = if critical {
+            (
+                warned.is_some_and(|l| l >= 0.0),
+                false,
+                format!(
+                    "critical: at 0.3 m inside gap {:.1} m, TTC {:.2} s, need {:.1} m/s²{fcw}",
+                    at_in.gap,
+                    ttc.unwrap_or(f64::INFINITY),
+                    req_decel
+                ),
+            )
+        } else if benign {
+            (r.warning_events == 0, false, "non-critical".to_string())
+        } else {
+            (
+                true,
+                true,
+                format!("borderline: TTC {:.2} s", ttc.unwrap_or(f64::INFINITY)),
+            )
+        };
+        rows.push(Row {
+            suite: "UN R157 cut-in",
+            name: sc.name.clone(),
+            required: critical.then_some(0.0),
+            achieved: warned,
+            impact_kmh: None,
+            warnings: r.warning_events,
+            cautions: r.caution_events,
+            pass,
+            informative,
+            note,
+        });
+    }
+    rows
+}
+
+/// False alarms: no `warning` of either kind.
+pub fn false_alarms(kind: Kind) -> Vec<Row> {
+    protocols::false_alarms()
+        .iter()
+        .map(|sc| {
+            let r = must(
+                sc,
+                Options {
+                    stop_at_contact: false,
+                    ..opts(kind, false, false)
+                },
+            );
+            Row {
+                suite: "False alarms",
+                name: sc.name.clone(),
+                required: None,
+                achieved: None,
+                impact_kmh: None,
+                warnings: r.warning_events,
+                cautions: r.caution_events,
+                // A scene the radar never showed the engine would pass vacuously.
+                pass: r.warning_events == 0 && r.objects_seen >= u64::from(r.cycles) / 2,
+                informative: false,
+                note: format!("{} cycles, {} object reports", r.cycles, r.objects_seen),
+            }
+        })
+        .collect()
+}
+
+/// Prints rows as a plain table (the suites' failure output).
+pub fn print(rows: &[Row]) {
+    for r in rows {
+        let f = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.2}"));
+        println!(
+            "{:<4} {:<16} {:<40} req {:>6} got {:>6} impact {:>6} warn {} caut {} {}",
+            if r.pass { "ok" } else { "FAIL" },
+            r.suite,
+            r.name,
+            f(r.required),
+            f(r.achieved),
+            f(r.impact_kmh),
+            r.warnings,
+            r.cautions,
+            r.note
+        );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn robot_driver_need_matches_protocols_md() {
+        // protocols.md [D]: full avoidance needs TTC 3.21 s at 55 km/h … 4.08 s at 80 km/h.
+        for (kmh, ttc) in [
+            (55.0, 3.21),
+            (60.0, 3.38),
+            (65.0, 3.56),
+            (70.0, 3.73),
+            (75.0, 3.90),
+            (80.0, 4.08),
+        ] {
+            let got = ccr_required_ttc(kmh / 3.6);
+            assert!((got - ttc).abs() < 0.006, "{kmh} km/h: {got:.3} vs {ttc}");
+        }
+    }
+
+    #[test]
+    fn cut_in_reaches_point_three_metres_inside_when_the_profile_says() {
+        // 2 m/s peak over 3.5 m: T = 2.749 s; the near edge of a 1.8 m car is 0.3 m inside at
+        // d = 2.35 m, i.e. (1 − cos(πτ/T))/2 = 1.15/3.5, τ = 1.068 s.
+        let p = CutIn {
+            ego_kmh: 100.0,
+            dv_kmh: -30.0,
+            trigger_gap: 30.0,
+            v_lat: 2.0,
+            side: 1.0,
+        };
+        assert!((p.time_to_inside(1.8) - 1.0682).abs() < 1e-3);
+        let sc = p.scenario(1);
+        // Settles 2.5 s at 8.33 m/s closing before the 30 m trigger.
+        assert!((sc.objects[0].gap - (30.0 + 2.5 * 30.0 / 3.6)).abs() < 1e-9);
+    }
+}
