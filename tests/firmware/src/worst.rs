@@ -1,0 +1,180 @@
+//! The worst-case step: 64 objects, every one with the full 6 modes of 16 path points, all
+//! inside the grid, so no object is culled and no mode is short.
+//!
+//! The kinematic predictor decides per object how many modes it needs and never gives every
+//! object six, so the full count is forced with [`FullModes`], a `Predictor` that first runs
+//! the kinematic predictor (its cost stays in the measurement) and then supplies six
+//! 16-point modes fanning out from the object's motion. The same scene is also stepped with
+//! the plain kinematic predictor (`kinematic` lines) for comparison.
+
+use cortex_m_semihosting::hprintln;
+use edrf_core::grid::{X_MAX, X_MIN, Y_MAX, Y_MIN};
+use edrf_core::predict::{EgoContext, KinematicPredictor, PredictError, Predictor};
+use edrf_core::{
+    DynProp, EgoMotion, Engine, Mode, Modes, Object, ObjectClass, Params, Snapshot, Timestamp,
+    Vec2, MAX_MODES, MAX_OBJECTS, MAX_PATH_POINTS,
+};
+
+use crate::clock::Clock;
+use crate::config;
+
+/// Ego speed, m/s (72 km/h, the NHTSA test speed).
+const EGO_SPEED: f32 = 20.0;
+/// Object ground speed, m/s: slow enough that 6 s of travel stays inside the grid.
+const OBJECT_SPEED: f32 = 4.0;
+/// Prediction horizon of the forced modes, s (the paper's t_la).
+const HORIZON: f32 = 6.0;
+/// Steps measured per configuration; the largest is reported.
+const STEPS: u32 = 3;
+/// Radar cycle, µs.
+const CYCLE_US: u64 = 72_000;
+
+/// Six modes of `MAX_PATH_POINTS` points for every object.
+pub struct FullModes {
+    kinematic: KinematicPredictor,
+    scratch: Modes,
+}
+
+impl FullModes {
+    fn new() -> Self {
+        Self {
+            kinematic: KinematicPredictor::default(),
+            scratch: Modes::new(),
+        }
+    }
+}
+
+impl Predictor for FullModes {
+    fn predict(
+        &mut self,
+        object: &Object,
+        ego: &EgoContext,
+        out: &mut Modes,
+    ) -> Result<(), PredictError> {
+        self.scratch.clear();
+        // The kinematic work an ECU would do; its result is replaced below.
+        let _ = self.kinematic.predict(object, ego, &mut self.scratch);
+        out.clear();
+        let ground = object.velocity_rel + Vec2::new(ego.speed, 0.0);
+        let dt = HORIZON / (MAX_PATH_POINTS - 1) as f32;
+        for k in 0..MAX_MODES {
+            // Lateral fan from −2.5 to +2.5 m at the horizon, inside the grid.
+            let lateral = (k as f32 - 2.5) / HORIZON;
+            let mut mode = Mode {
+                probability: 1.0 / MAX_MODES as f32,
+                path: edrf_core::Path::new(),
+            };
+            for i in 0..MAX_PATH_POINTS {
+                let s = i as f32 * dt;
+                let p = object.position + Vec2::new(ground.x * s, (ground.y + lateral) * s);
+                let p = Vec2::new(p.x.clamp(X_MIN, X_MAX), p.y.clamp(Y_MIN, Y_MAX));
+                let _ = mode.path.push(p);
+            }
+            let _ = out.push(mode);
+        }
+        Ok(())
+    }
+}
+
+/// `n` objects on a lattice ahead of the ego, spread over x 10…80 m and y ±10.5 m.
+pub fn scene(n: usize, t: Timestamp) -> Snapshot {
+    let mut s = Snapshot::empty(0, t);
+    for i in 0..n.min(MAX_OBJECTS) {
+        let (col, row) = ((i / 8) as f32, (i % 8) as f32);
+        let o = Object {
+            id: i as u8,
+            position: Vec2::new(10.0 + 10.0 * col, -10.5 + 3.0 * row),
+            velocity_rel: Vec2::new(
+                OBJECT_SPEED - EGO_SPEED,
+                if i % 2 == 0 { 0.3 } else { -0.3 },
+            ),
+            accel_rel: Vec2::ZERO,
+            heading: None,
+            length: 4.5,
+            width: 1.8,
+            class: ObjectClass::Car,
+            dyn_prop: DynProp::Moving,
+            prob_exist: Some(0.99),
+            rcs: 10.0,
+        };
+        let _ = s.objects.push(o);
+    }
+    s
+}
+
+/// What the engine made of the scene in the last measured step.
+struct Coverage {
+    /// Objects the engine took part in the risk computation.
+    used: usize,
+    /// Modes over all objects.
+    modes: usize,
+    /// Path points over all modes.
+    points: usize,
+}
+
+fn coverage(engine: &Engine) -> Coverage {
+    let objects = engine.objects();
+    Coverage {
+        used: objects.iter().filter(|o| o.ignored.is_none()).count(),
+        modes: objects.iter().map(|o| o.modes.len()).sum(),
+        points: objects
+            .iter()
+            .flat_map(|o| o.modes.iter())
+            .map(|m| m.path.len())
+            .sum(),
+    }
+}
+
+/// Largest step cost over `STEPS` cycles of the scene with `n` objects, in ticks, and the
+/// coverage of the last step.
+fn measure(clock: &Clock, n: usize, forced: bool) -> (u32, Coverage) {
+    let mut engine = Engine::new(config::vehicle(), Params::PAPER);
+    let mut full = FullModes::new();
+    let mut kinematic = KinematicPredictor::default();
+    let mut worst = 0;
+    for k in 0..STEPS {
+        let t = Timestamp::from_micros(1_000_000 + u64::from(k) * CYCLE_US);
+        let ego = EgoMotion::new(EGO_SPEED, 0.0, t);
+        let snap = scene(n, t);
+        let t0 = clock.now();
+        if forced {
+            engine.step_with(&mut full, &ego, Some(&snap), t);
+        } else {
+            engine.step_with(&mut kinematic, &ego, Some(&snap), t);
+        }
+        let t1 = clock.now();
+        worst = worst.max(Clock::elapsed(t0, t1));
+    }
+    (worst, coverage(&engine))
+}
+
+/// Prints `WORST` lines for 1, 8, 16, 32 and 64 objects; returns the 64-object forced cost,
+/// or `u32::MAX` when the engine did not use all 64 objects with all their modes.
+pub fn run(clock: &Clock, insns_per_tick: u32) -> u32 {
+    let mut full64 = u32::MAX;
+    for n in [1usize, 8, 16, 32, 64] {
+        let (forced, cov) = measure(clock, n, true);
+        let (kin, kcov) = measure(clock, n, false);
+        // Only a scene the engine fully used is a worst case; anything less fails run.sh.
+        let full = cov.used == n
+            && cov.modes == n * MAX_MODES
+            && cov.points == n * MAX_MODES * MAX_PATH_POINTS;
+        if n == 64 && full {
+            full64 = forced;
+        }
+        hprintln!(
+            "WORST objects={} used={} modes={} points={} full={} ticks={} insns={} kinematic_ticks={} kinematic_insns={} kinematic_modes={}",
+            n,
+            cov.used,
+            cov.modes,
+            cov.points,
+            full,
+            forced,
+            forced * insns_per_tick,
+            kin,
+            kin * insns_per_tick,
+            kcov.modes
+        );
+    }
+    full64
+}
