@@ -4,8 +4,8 @@
 #
 # Each stage prints `=== stage: NAME ===` and then exactly one of PASS/FAIL/SKIPPED; the last
 # line is `N passed, N failed, N skipped`. The exit status is 0 only when nothing failed.
-# A stage is SKIPPED only when a prerequisite could truly not be installed (or, for now, when
-# its script does not exist yet); a stage that could have run but did not is a failure.
+# A stage is SKIPPED only when a prerequisite could truly not be installed; a stage that could
+# have run but did not is a failure.
 set -euo pipefail
 
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -53,15 +53,16 @@ stage() {
     fi
 }
 
-# Runs a stage's script if it exists. Missing scripts are reported as SKIPPED for now; the
-# lead turns that into a failure once every script has landed.
+# Runs a stage's script. A missing script is a failure: every stage's script is part of the
+# repository, so its absence is a broken checkout, not a missing prerequisite.
 # A script that prints its own `SKIPPED: <why>` line and exits 0 (the HIL and firmware
 # scripts do when their emulator is missing) is reported as skipped, not passed.
 run_script() {
     local script=$1
     shift
     if [ ! -e "$script" ]; then
-        skip "$script not present"
+        echo "FAIL: $script is missing"
+        return 1
     fi
     local log
     log=$(mktemp)
@@ -145,7 +146,7 @@ panic_never() {
 
 cantools_check() {
     python3 -c 'import cantools' 2>/dev/null || skip "cantools check: cantools could not be installed"
-    [ -e can/scripts/cantools_check.py ] || skip "can/scripts/cantools_check.py not present"
+    [ -e can/scripts/cantools_check.py ] || { echo "FAIL: can/scripts/cantools_check.py is missing"; return 1; }
     python3 can/scripts/cantools_check.py
 }
 
