@@ -5,8 +5,7 @@
 //! forward-collision and cut-in warning engine built on it.
 //!
 //! Everything here is `#![no_std]`, without `alloc`, with capacities fixed by the constants in
-//! [`capacity`]. All arithmetic is `f32` through `libm` (or `micromath` with the `fast-math`
-//! feature, where tests show it is accurate enough).
+//! [`capacity`]. All arithmetic is `f32` through `libm`.
 //!
 //! Data flow for one radar cycle: [`EgoMotion`] + [`Snapshot`] → [`Engine::step`] →
 //! [`Outputs`].
