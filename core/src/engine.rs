@@ -1,8 +1,9 @@
 //! The one entry point an ECU calls per radar cycle.
 //!
-//! [`Engine::step`] judges the inputs, predicts each object's modes, computes the paper's F
-//! between the ego field and each object field, assesses each object's kinematics against
-//! the ego's corridor, and debounces the FCW and cut-in levels (see [`crate::warn`] and
+//! [`Engine::step`] judges the inputs, predicts each object's modes, assesses each object's
+//! kinematics against the ego's corridor, computes the paper's F between the ego field and the
+//! fields of the `WarnConfig::max_risk_objects` most threatening objects, and debounces the
+//! FCW and cut-in levels (see [`crate::warn`] and
 //! `docs/warnings.md`). All state is inside the engine, in fixed memory; the work per cycle
 //! is bounded by [`MAX_OBJECTS`] × [`crate::MAX_MODES`].
 
