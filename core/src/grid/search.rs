@@ -197,11 +197,12 @@ pub fn max_product<A: GridField>(a: &mut A, b: &ObjectField, floor: f32) -> Peak
     let ln_pb = libm::logf(pb);
     let ln_floor = libm::logf(floor);
     let mut loose = (f32::NEG_INFINITY, Vec2::ZERO);
-    // Best-first over blocks: every block's bound is computed against the seeds' threshold,
-    // then the blocks are visited in decreasing bound order and the pass stops at the first
-    // whose bound is ≤ the best value found so far. The test per block is the same bound as
-    // before, only against a threshold that is higher sooner, so the culling stays a proof
-    // (a block is skipped only when its bound is ≤ a value already found).
+    // Two passes over blocks: every block's bound is computed against the seeds' threshold,
+    // then the surviving blocks are visited and each is skipped when its bound is ≤ the best
+    // value found so far. The test per block is the same bound as before, only against a
+    // threshold that has risen, so the culling stays a proof (a block is skipped only when its
+    // bound is ≤ a value already found). The blocks are not sorted by bound: core's sort keeps
+    // bounds checks the panic-never check cannot see removed, and ordering saved 0.4 %.
     let mut queue = [(f32::NEG_INFINITY, 0.0f32, 0u8, 0u8); NBX * NBY];
     let mut nq = 0usize;
     let thr0 = ln_of(best.top()).max(ln_floor);
@@ -226,13 +227,10 @@ pub fn max_product<A: GridField>(a: &mut A, b: &ObjectField, floor: f32) -> Peak
             }
         }
     }
-    let queue = queue.get_mut(..nq).unwrap_or_default();
-    queue.sort_unstable_by(|p, q| q.0.total_cmp(&p.0));
-    for &(ub_block, lb, bx, by) in queue.iter() {
+    for &(ub_block, lb, bx, by) in queue.iter().take(nq) {
         let (bx, by) = (bx as usize, by as usize);
         if ub_block <= ln_of(best.top()).max(ln_floor) {
-            // Sorted: every later block's bound is lower still.
-            break;
+            continue;
         }
         let masks = b.segment_masks(block_centre(bx, by), BLOCK_RADIUS);
         for iy in (by * BLOCK).max(y0)..((by + 1) * BLOCK).min(y1) {

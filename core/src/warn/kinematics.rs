@@ -225,7 +225,15 @@ fn first_contact(ego: Motion, obj: Motion) -> Option<f32> {
         breaks[n] = t;
         n += 1;
     }
-    breaks[..n].sort_unstable_by(f32::total_cmp);
+    // Three compare-swaps sort the four entries (unused ones are +∞ and stay last); core's
+    // sort would leave bounds checks the panic-never check cannot see removed.
+    for (i, j) in [(1, 2), (0, 1), (1, 2)] {
+        if let (Some(&x), Some(&y)) = (breaks.get(i), breaks.get(j)) {
+            if x.total_cmp(&y).is_gt() {
+                breaks.swap(i, j);
+            }
+        }
+    }
     for i in 0..n {
         let (ta, tb) = (breaks[i], breaks[i + 1]);
         let mid = if tb.is_finite() {
