@@ -229,24 +229,26 @@ impl Engine {
             return;
         };
         let raise = Thresholds::raise(&self.config, self.corridor.half_width);
-        let mut done = [false; MAX_OBJECTS];
-        for _ in 0..usize::from(self.config.max_risk_objects).min(MAX_OBJECTS) {
-            let mut best: Option<(usize, (Level, bool, f32, f32))> = None;
-            for (i, (state, risk)) in self
-                .objects
-                .iter()
-                .zip(self.outputs.objects.iter())
-                .enumerate()
-            {
-                let (Some(a), Some(false)) = (&state.assessment, done.get(i).copied()) else {
-                    continue;
-                };
-                let key = (
+        // Each usable object's threat key, computed once; `None` marks unusable objects and,
+        // after selection, the ones already taken.
+        let mut keys: [Option<(Level, bool, f32, f32)>; MAX_OBJECTS] = [None; MAX_OBJECTS];
+        for (key, (state, risk)) in keys
+            .iter_mut()
+            .zip(self.objects.iter().zip(self.outputs.objects.iter()))
+        {
+            *key = state.assessment.as_ref().map(|a| {
+                (
                     raise.fcw(a).max(raise.cut_in(a, false)),
                     risk.in_path,
                     a.required_decel,
                     -a.long.range,
-                );
+                )
+            });
+        }
+        for _ in 0..usize::from(self.config.max_risk_objects).min(MAX_OBJECTS) {
+            let mut best: Option<(usize, (Level, bool, f32, f32))> = None;
+            for (i, key) in keys.iter().enumerate() {
+                let Some(key) = *key else { continue };
                 let better = best.is_none_or(|(_, b)| {
                     (key.0, key.1)
                         .cmp(&(b.0, b.1))
@@ -259,8 +261,8 @@ impl Engine {
                 }
             }
             let Some((i, _)) = best else { break };
-            if let Some(d) = done.get_mut(i) {
-                *d = true;
+            if let Some(k) = keys.get_mut(i) {
+                *k = None;
             }
             let (Some(obj), Some(state), Some(risk)) = (
                 snapshot.objects.get(i),

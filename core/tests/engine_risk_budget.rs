@@ -1,24 +1,18 @@
 //! The per-cycle F budget: F is computed for exactly `max_risk_objects` objects of a full
 //! snapshot, and the object the warning is about is always among them.
 
+mod support;
+
 use edrf_core::{
-    DynProp, EgoMotion, Engine, Level, Object, ObjectClass, Params, Snapshot, Timestamp, Vec2,
-    VehicleParams, WarnConfig, MAX_OBJECTS,
+    EgoMotion, Engine, Level, Object, Params, Snapshot, Timestamp, Vec2, VehicleParams, WarnConfig,
+    MAX_OBJECTS,
 };
 
+/// A moving car (the shared test object) with its own radar ID.
 fn object(id: u8, x: f32, y: f32, vx: f32) -> Object {
     Object {
         id,
-        position: Vec2::new(x, y),
-        velocity_rel: Vec2::new(vx, 0.0),
-        accel_rel: Vec2::ZERO,
-        heading: None,
-        length: 4.6,
-        width: 1.8,
-        class: ObjectClass::Car,
-        dyn_prop: DynProp::Moving,
-        prob_exist: Some(1.0),
-        rcs: 10.0,
+        ..support::object(Vec2::new(x, y), Vec2::new(vx, 0.0))
     }
 }
 
