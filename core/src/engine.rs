@@ -340,6 +340,27 @@ impl Engine {
         debug_assert!(self.outputs.status == Status::Ok || self.outputs.fcw.level == Level::Off);
     }
 
+    /// Back to the state of a new engine with the same vehicle, parameters and warning
+    /// configuration: warning levels off, no debounce or ego-acceleration history, no last
+    /// snapshot, diagnostics and cycle count zero. Done in place, so an engine kept in a
+    /// `static` (as an ECU keeps it; 80 KB) restarts without a second one on the stack.
+    pub fn reset(&mut self) {
+        self.outputs.status = Status::default();
+        self.outputs.fcw = Default::default();
+        self.outputs.cut_in = Default::default();
+        self.outputs.objects.clear();
+        self.outputs.cycle = 0;
+        self.fcw = WarningState::new();
+        self.cut_in = WarningState::new();
+        self.ego_accel = EgoAccel::new();
+        self.last_snapshot = None;
+        self.corridor = Corridor::straight(corridor_half_width(&self.vehicle, &self.config));
+        self.ego_risk = None;
+        self.last_speed = 0.0;
+        self.objects.clear();
+        self.diagnostics = Diagnostics::default();
+    }
+
     /// The outputs of the last cycle.
     pub fn outputs(&self) -> &Outputs {
         &self.outputs

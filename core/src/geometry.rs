@@ -43,7 +43,7 @@ impl Vec2 {
     }
     /// Rotated counter-clockwise by `angle` radians.
     pub fn rotated(self, angle: f32) -> Vec2 {
-        let (s, c) = (libm::sinf(angle), libm::cosf(angle));
+        let (c, s) = trig::sincos(angle);
         Vec2::new(c * self.x - s * self.y, s * self.x + c * self.y)
     }
 }
@@ -76,6 +76,9 @@ impl Neg for Vec2 {
 mod aabb;
 mod arc;
 mod polyline;
+pub(crate) mod root;
+pub(crate) mod select;
+pub(crate) mod trig;
 
 pub use aabb::Aabb;
 pub use arc::{Arc, MAX_CURVATURE, MAX_LENGTH};

@@ -6,7 +6,7 @@ mod refine;
 mod search;
 
 pub use ego_cache::EgoGrid;
-pub use search::{max_product, GridField, Peak};
+pub use search::{max_product, max_product_counted, GridField, Peak, SearchStats};
 
 use crate::geometry::{Aabb, Vec2};
 
@@ -26,6 +26,8 @@ pub const CELL: f32 = 1.0;
 pub const NX: usize = 140;
 /// Cells along y.
 pub const NY: usize = 32;
+/// Half a cell's side: the object's bounds are taken over the cell square itself.
+pub const CELL_HALF: f32 = 0.5 * CELL;
 /// Half the cell diagonal: every point of a cell is within this of its centre.
 pub const CELL_RADIUS: f32 = 0.5 * core::f32::consts::SQRT_2 * CELL;
 
@@ -35,6 +37,8 @@ pub const BLOCK: usize = 4;
 pub const NBX: usize = NX / BLOCK;
 /// Blocks along y.
 pub const NBY: usize = NY / BLOCK;
+/// Half a block's side.
+pub const BLOCK_HALF: f32 = 0.5 * CELL * BLOCK as f32;
 /// Half a block's diagonal.
 pub const BLOCK_RADIUS: f32 = 0.5 * core::f32::consts::SQRT_2 * CELL * BLOCK as f32;
 

@@ -282,3 +282,28 @@ fn before_any_cycle_status_is_not_available() {
     assert_eq!(e.outputs().status, Status::NotAvailable);
     assert_eq!(e.outputs().fcw.level, Level::Off);
 }
+
+#[test]
+fn reset_engine_behaves_as_a_new_one() {
+    // A run that warns, degrades once and leaves diagnostics behind.
+    let mut e = engine();
+    closing_cycles(&mut e, 0, 6);
+    e.step(&EgoMotion::new(20.0, 0.0, ms(500)), None, ms(500));
+    assert_ne!(e.outputs().cycle, 0);
+    assert_ne!(e.diagnostics().dropped, 0);
+    e.reset();
+    assert_eq!(e.outputs(), engine().outputs());
+    assert_eq!(e.diagnostics(), engine().diagnostics());
+    assert!(e.objects().is_empty());
+    // Stepped again from the same start, it gives exactly the outputs a new engine gives.
+    let mut fresh = engine();
+    for i in 0..6u64 {
+        let t = ms(10_000 + 70 * i);
+        let ego = EgoMotion::new(20.0, 0.0, t);
+        let s = snap(i as u16, t, &[stationary_ahead(3, 25.0, 20.0)]);
+        let a = e.step(&ego, Some(&s), t).clone();
+        let b = fresh.step(&ego, Some(&s), t).clone();
+        assert_eq!(a, b, "cycle {i}");
+    }
+    assert_eq!(e.outputs().fcw.level, Level::Warning);
+}

@@ -39,15 +39,17 @@ fn random_case(rng: &mut Rng) -> (edrf_core::field::EgoField, edrf_core::field::
 #[test]
 fn grid_f_matches_brute_force() {
     let mut rng = Rng(0x5EED_0001);
-    let mut worst = (0.0f32, 0usize);
-    let mut worst_pos = (0.0f32, 0usize);
+    let mut worst = (0.0f32, 0u32);
+    let mut worst_pos = (0.0f32, 0u32);
     let mut excluded = 0;
     let mut zero = 0;
-    let cases = 1000;
+    let cases = 1000u32;
+    let mut spent = Vec::new();
     for case in 0..cases {
         let (e, o) = random_case(&mut rng);
         let mut er = EgoRisk::new(e, Params::PAPER.negligible_ir);
         let peak = er.risk(&o);
+        spent.push(er.last_stats());
         let above = (peak.value * 0.98).max(Params::PAPER.negligible_ir);
         let (b, at, _n, hits) = brute_force(ir_fn(&e, &o), ub_fn(&e, &o), above, 0.05);
         if b <= Params::PAPER.negligible_ir && peak.value == 0.0 {
@@ -90,6 +92,20 @@ fn grid_f_matches_brute_force() {
             b
         );
     }
+    let n = f64::from(cases);
+    let mean = |f: fn(&edrf_core::grid::SearchStats) -> u32| {
+        f64::from(spent.iter().map(f).sum::<u32>()) / n
+    };
+    println!(
+        "F search per pair, mean of {cases}: {:.1} evaluations (seeds {:.1}, cells {:.1}, refinement {:.1} over {:.2} starts), {:.1} cell and {:.1} block bounds",
+        mean(|s| s.evaluations()),
+        mean(|s| s.seed_evals),
+        mean(|s| s.cell_evals),
+        mean(|s| s.refine_evals),
+        mean(|s| s.starts),
+        mean(|s| s.cell_bounds),
+        mean(|s| s.block_bounds),
+    );
     println!(
         "F accuracy over {cases} cases: worst relative shortfall {:.3e} (case {}), worst argmax distance {:.3} m (case {}), {excluded} ambiguous argmax excluded, {zero} with F below the floor",
         worst.0, worst.1, worst_pos.0, worst_pos.1

@@ -14,13 +14,9 @@ root=$(cd "$here/../.." && pwd)
 build="$here/build"
 # Fixtures replayed on target (names under fixtures/ or fixtures/scenarios/).
 FIXTURES=${EDRF_FW_FIXTURE_NAMES:-"nhtsa_lvs cut_in_critical steel_trench_plate"}
-# The budget of issue 6: ~10 ms at 400 MHz. Not met yet (docs/timing.md): the stage reports
-# the miss in one `BUDGET NOT MET` line and asserts the regression ceiling below instead, so
-# a change that makes the worst case costlier still fails.
+# The budget of issue 6: a worst-case step ≤ 4,000,000 instructions (~10 ms at 400 MHz),
+# over every scene of the worst-case table (docs/timing.md).
 BUDGET_INSNS=4000000
-# Regression ceiling: the largest step of the growth table measured at 04:12 UTC on
-# 14 Dec 2026 (7,220,240 instructions, 8 objects) plus about 10 %.
-CEILING_INSNS=8000000
 # Instructions per SysTick tick: icount shift=0 (1 ns per instruction), SysTick on the
 # 25 MHz mps2 SYSCLK (40 ns per tick). calibrate.rs measures it; a different value fails.
 EXPECT_INSNS_PER_TICK=40
@@ -133,21 +129,18 @@ grep '^SCENARIO' "$run/out1.txt" | sed 's/^SCENARIO /  /'
 longest=$(grep -E '^(COST|WORST )' "$run/out1.txt" | sed -n 's/.* ticks=\([0-9]*\).*/\1/p' | sort -n | tail -n 1)
 check "$(status [ "${longest:-$MAX_WINDOW_TICKS}" -lt "$MAX_WINDOW_TICKS" ])" "measurable windows" "longest window ${longest:-none} ticks < $MAX_WINDOW_TICKS (half a SysTick period)"
 
-echo "--- worst case and growth with object count (6 modes × 16 points each)"
+echo "--- worst case and growth with object count (6 modes × 16 points each, per road)"
 grep '^WORST ' "$run/out1.txt" | sed 's/^WORST /  /'
-full=$(grep '^WORST objects=64 ' "$run/out1.txt" | sed -n 's/.* full=\([a-z]*\).*/\1/p')
-check "$(status [ "$full" = "true" ])" "worst-case scene fully used" "64 objects × 6 modes × 16 points all taken by the engine: $full"
+n64=$(grep -c '^WORST objects=64 ' "$run/out1.txt" || true)
+full64=$(grep '^WORST objects=64 ' "$run/out1.txt" | grep -c ' full=true ' || true)
+check "$(status [ "$n64" -gt 0 ] && [ "$full64" = "$n64" ])" "worst-case scene fully used" "64 objects × 6 modes × 16 points all taken by the engine on $full64 of $n64 roads"
 worst=$(sed -n 's/^WORSTCASE .* insns=\([0-9]*\).*/\1/p' "$run/out1.txt")
 # The worst case is the costliest step of every measured scene, not only the 64-object one:
 # F is computed for a capped number of objects, so which objects are taken sets the cost.
 table_max=$(grep '^WORST ' "$run/out1.txt" | sed -n 's/.* insns=\([0-9]*\) .*/\1/p' | sort -n | tail -n 1)
 worst_all=$(printf '%s\n%s\n' "${worst:-0}" "${table_max:-0}" | sort -n | tail -n 1)
-if [[ -n "$worst" && "$worst_all" -le "$BUDGET_INSNS" ]]; then
-    check 0 "budget" "worst-case step $worst_all instructions ≤ $BUDGET_INSNS"
-else
-    echo "BUDGET NOT MET: worst-case step ${worst_all} instructions > $BUDGET_INSNS (issue 6 target, see docs/timing.md)"
-fi
-check "$(status [ -n "$worst" ] && [ "$worst_all" -le "$CEILING_INSNS" ])" "regression ceiling" "worst-case step ${worst_all:-?} instructions ≤ $CEILING_INSNS"
+worst_line=$(grep '^WORST ' "$run/out1.txt" | grep " insns=$worst_all " | head -n 1 | cut -d' ' -f2-3)
+check "$(status [ -n "$worst" ] && [ "$worst_all" -le "$BUDGET_INSNS" ])" "budget" "worst-case step $worst_all instructions ($worst_line) ≤ $BUDGET_INSNS"
 
 echo "--- footprint"
 "$rig" elf-size --elf "$elf"

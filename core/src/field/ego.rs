@@ -209,6 +209,33 @@ impl EgoField {
     /// [`EgoField::upper_bound`] from the projection of the centre and its distance `rho` to
     /// the circle's centre.
     pub fn upper_bound_at(&self, fr: Frenet, rho: f32, r: f32) -> f32 {
+        match self.bound_terms(fr, rho, r) {
+            Some((a, dmin, lambda)) => self.mass * a * libm::expf(-dmin / lambda),
+            None => 0.0,
+        }
+    }
+
+    /// ln of [`EgoField::upper_bound`], −∞ where it is 0. Computed as
+    /// ln(M·a) − d_min/λ, which spares the exponential that the F search's cached log-domain
+    /// bounds would otherwise take and undo with a logarithm for every grid cell.
+    pub fn ln_upper_bound(&self, c: Vec2, r: f32) -> f32 {
+        let (fr, g) = self.arc.project_with_radius(c);
+        let rho = match self.arc.radius() {
+            Some(rad) => g * rad,
+            None => f32::INFINITY,
+        };
+        match self.bound_terms(fr, rho, r) {
+            Some((a, dmin, lambda)) if self.mass * a > 0.0 => {
+                libm::logf(self.mass * a) - dmin / lambda
+            }
+            _ => f32::NEG_INFINITY,
+        }
+    }
+
+    /// The factors of the bound over the disc (see [`EgoField::upper_bound`]): the largest
+    /// height a on the reachable s range, the least |d| and λ at the range's far end;
+    /// `None` when the disc is beyond the path.
+    fn bound_terms(&self, fr: Frenet, rho: f32, r: f32) -> Option<(f32, f32, f32)> {
         let len = self.arc.length();
         let (lip, crosses) = self.arc.s_lipschitz_at(fr, rho, r);
         let (lo, hi) = if crosses {
@@ -217,12 +244,12 @@ impl EgoField {
             (fr.s - lip * r, fr.s + lip * r)
         };
         if lo.is_nan() || lo > len || len <= 0.0 {
-            return 0.0;
+            return None;
         }
         let (lo, hi) = (lo.max(0.0), hi.min(len).max(0.0));
         let a = self.height(lo).max(self.height(hi));
         let dmin = (fr.d.abs() - r).max(0.0);
-        self.mass * a * libm::expf(-dmin / self.width(hi))
+        Some((a, dmin, self.width(hi)))
     }
 
     /// The largest value the field takes anywhere: at s = 0 on the path.

@@ -179,46 +179,43 @@ impl ModeField {
         }
     }
 
-    /// ln of an upper bound of p_i·DRP_i over the disc of radius `r` around `c`, without
+    /// ln of an upper bound of p_i·DRP_i over the axis-aligned square of half side `r`
+    /// centred at `c` (and so over the disc of radius `r`, which it contains), without
     /// square roots or exponentials; −∞ where the mode has no field. Returns early with the
     /// whole-path bound once that is ≤ `ln_cut` (the caller's culling threshold).
     ///
-    /// Proof: as [`ModeField::upper_bound_segments`], with D_j² bounded below by the squared
-    /// distance from `c` to segment j's box grown by `r` on every side: the segment lies in
-    /// its box, and a point at distance D from a box is at least D − r from the box grown by
-    /// a square of half side r, which contains the box grown by the disc. The whole-path
-    /// bound is the same with the path's box, a(0) and σ(s_pt).
+    /// Proof: as [`ModeField::upper_bound_segments`], with the distance from a point z of the
+    /// square to segment j bounded below by the distance between the square and the
+    /// segment's box (the segment lies in its box). Per axis that gap is the gap between `c`
+    /// and the box grown by `r`, so D_j² ≥ the squared distance from `c` to the grown box.
+    /// The F search passes the half side of a grid cell or block here, not the radius of
+    /// its circumscribed disc: the square is the cell itself, a third smaller in area than
+    /// the disc's square, so the bound is tighter and still covers every point of the cell.
+    /// The whole-path bound is the same with the path's box, a(0) and σ(s_pt).
     pub fn ln_upper_bound(&self, c: Vec2, r: f32, ln_cut: f32) -> f32 {
         self.ln_upper_bound_masked(c, r, ln_cut, self.frame.all_segments())
     }
 
     /// ln of the whole-path bound alone: a(0), σ(s_pt) and the distance to the path's box.
     pub fn ln_upper_bound_box(&self, c: Vec2, r: f32) -> f32 {
-        self.ln_peak - self.frame.bbox().inflated(r).dist2(c) * self.inv2s2_max
+        self.ln_peak - self.frame.bbox().dist2_grown(c, r) * self.inv2s2_max
     }
 
     /// [`ModeField::ln_upper_bound`] over the segments in `mask` only: valid when `mask`
-    /// holds every segment that can be nearest for a point of the disc (see
-    /// [`PathFrame::candidate_segments`]), since only the nearest segment's term bounds a
-    /// point.
+    /// holds every segment that can be nearest for a point of the square (see
+    /// [`PathFrame::candidate_segments`], for the square's circumscribed disc), since only
+    /// the nearest segment's term bounds a point.
     pub fn ln_upper_bound_masked(&self, c: Vec2, r: f32, ln_cut: f32, mask: u16) -> f32 {
-        let whole = self.ln_peak - self.frame.bbox().inflated(r).dist2(c) * self.inv2s2_max;
+        let whole = self.ln_upper_bound_box(c, r);
         if whole <= ln_cut {
             return whole;
         }
-        let pts = self.frame.points();
         let mut best = f32::NEG_INFINITY;
-        let mut m = mask;
+        let mut m = mask & self.frame.all_segments();
         while m != 0 {
-            let j = m.trailing_zeros() as usize;
+            let j = (m.trailing_zeros() as usize) & (MAX_PATH_POINTS - 1);
             m &= m - 1;
-            if j + 1 >= pts.len() {
-                break;
-            }
-            let bx = crate::geometry::Aabb::point(pts[j])
-                .with(pts[j + 1])
-                .inflated(r);
-            let ln = self.ln_a[j] - bx.dist2(c) * self.inv2s2[j];
+            let ln = self.ln_a[j] - self.frame.box_gap2(j, c, r) * self.inv2s2[j];
             if ln > best {
                 best = ln;
             }

@@ -34,6 +34,8 @@ pub type SegmentMasks = [u16; MAX_MODES];
 pub struct ObjectField {
     modes: heapless::Vec<ModeField, MAX_MODES>,
     footprint: Footprint,
+    /// The footprint's axis-aligned box, for the occupancy term of every bound.
+    fp_box: Aabb,
     /// DRP inside the footprint, q·s_occ².
     occ_height: f32,
     /// 1/(2·edge²) of the occupancy's Gaussian edge.
@@ -101,7 +103,10 @@ impl ObjectField {
                         value: h,
                     });
                 }
-                Vec2::new(libm::cosf(h), libm::sinf(h))
+                {
+                    let (c, s) = crate::geometry::trig::sincos(h);
+                    Vec2::new(c, s)
+                }
             }
             None if speed > HEADING_FROM_VELOCITY => ground * (1.0 / speed),
             None => Vec2::new(1.0, 0.0),
@@ -137,6 +142,7 @@ impl ObjectField {
         let ln_modes = libm::logf(fields.len().max(1) as f32);
         Ok(ObjectField {
             modes: fields,
+            fp_box: footprint.bbox(),
             footprint,
             occ_height,
             occ_inv2: 1.0 / (2.0 * edge * edge),
@@ -212,7 +218,8 @@ impl ObjectField {
         self.mass * modes.max(self.occ_bound(c, r))
     }
 
-    /// ln of an upper bound of EDRF over the disc (see [`ModeField::ln_upper_bound`]); the
+    /// ln of an upper bound of EDRF over the square of half side `r` around `c`, and so
+    /// over the disc of radius `r` (see [`ModeField::ln_upper_bound`]); the
     /// sum over n modes is bounded by n times its largest term. Gives up refining once the
     /// bound is provably ≤ `ln_cut`.
     pub fn ln_upper_bound(&self, c: Vec2, r: f32, ln_cut: f32) -> f32 {
@@ -226,7 +233,7 @@ impl ObjectField {
         for m in &self.modes {
             best = best.max(m.ln_upper_bound_box(c, r));
         }
-        let occ = self.ln_occ - self.footprint.bbox().inflated(r).dist2(c) * self.occ_inv2;
+        let occ = self.ln_occ - self.fp_box.dist2_grown(c, r) * self.occ_inv2;
         (best + self.ln_modes).max(occ) + self.ln_mass
     }
 
@@ -262,7 +269,8 @@ impl ObjectField {
         self.mass * modes.max(self.occupancy(p))
     }
 
-    /// [`ObjectField::ln_upper_bound`] with per-mode segment masks valid for the disc.
+    /// [`ObjectField::ln_upper_bound`] with per-mode segment masks valid for the square
+    /// (made for its circumscribed disc, radius √2·`r`).
     pub fn ln_upper_bound_masked(&self, c: Vec2, r: f32, ln_cut: f32, masks: &SegmentMasks) -> f32 {
         let cut = ln_cut - self.ln_mass - self.ln_modes;
         let mut ls = [f32::NEG_INFINITY; MAX_MODES];
@@ -273,7 +281,7 @@ impl ObjectField {
                 best = *l;
             }
         }
-        let occ = self.ln_occ - self.footprint.bbox().inflated(r).dist2(c) * self.occ_inv2;
+        let occ = self.ln_occ - self.fp_box.dist2_grown(c, r) * self.occ_inv2;
         let mut modes = best + self.ln_modes;
         if modes > cut + self.ln_modes && best > f32::NEG_INFINITY {
             // The n·max bound did not cull: the log-sum-exp of the terms is tighter.

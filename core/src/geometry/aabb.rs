@@ -1,5 +1,6 @@
 //! Axis-aligned boxes, the cheapest lower bound on the distance to a path.
 
+use super::select::{max, pos};
 use super::Vec2;
 
 /// An axis-aligned box in the ego frame. Empty when `min > max` in either axis.
@@ -64,8 +65,14 @@ impl Aabb {
     /// Squared Euclidean distance from `p` to the box (0 inside). A lower bound of the
     /// squared distance from `p` to anything inside the box.
     pub fn dist2(&self, p: Vec2) -> f32 {
-        let dx = (self.min.x - p.x).max(p.x - self.max.x).max(0.0);
-        let dy = (self.min.y - p.y).max(p.y - self.max.y).max(0.0);
+        self.dist2_grown(p, 0.0)
+    }
+
+    /// `self.inflated(r).dist2(p)` without building the grown box: the F search's bounds
+    /// take it per segment and cell.
+    pub fn dist2_grown(&self, p: Vec2, r: f32) -> f32 {
+        let dx = pos(max(self.min.x - p.x, p.x - self.max.x) - r);
+        let dy = pos(max(self.min.y - p.y, p.y - self.max.y) - r);
         dx * dx + dy * dy
     }
 }

@@ -1,6 +1,7 @@
 //! The circular arc (straight line at zero curvature) of the kinematic bicycle model, with
 //! its exact closed-form Frenet projection.
 
+use super::trig::sinc;
 use super::{Frenet, Vec2};
 use crate::error::{finite, in_range, InputError, Quantity};
 
@@ -41,7 +42,8 @@ impl Arc {
             return Err(InputError::non_finite(Quantity::PathStart));
         }
         let heading = in_range(heading, -8.0, 8.0, Quantity::PathStart)?;
-        let dir = Vec2::new(libm::cosf(heading), libm::sinf(heading));
+        let (c, s) = super::trig::sincos(heading);
+        let dir = Vec2::new(c, s);
         Self::with_direction(origin, dir, curvature, length)
     }
 
@@ -123,10 +125,16 @@ impl Arc {
     pub fn project_with_radius(&self, p: Vec2) -> (Frenet, f32) {
         let (x, y) = self.local(p);
         let k = self.curvature;
-        let g = libm::sqrtf((k * x) * (k * x) + (1.0 - k * y) * (1.0 - k * y));
+        // On a straight line g is exactly √1 = 1; on a curve the root and the arctangent are
+        // the cheaper ones of `geometry` (a root and an arctangent per ego field evaluation).
+        let g = if k == 0.0 {
+            1.0
+        } else {
+            super::root::sqrt((k * x) * (k * x) + (1.0 - k * y) * (1.0 - k * y))
+        };
         let d = (2.0 * y - k * (x * x + y * y)) / (1.0 + g);
         let s = if k.abs() > STRAIGHT_CURVATURE {
-            libm::atan2f(k.abs() * x, 1.0 - k * y) / k.abs()
+            super::trig::atan2(k.abs() * x, 1.0 - k * y) / k.abs()
         } else {
             x
         };
@@ -138,7 +146,7 @@ impl Arc {
         let th = self.curvature * s;
         // x = sin θ / κ and y = (1 − cos θ)/κ written as s·sinc so κ = 0 needs no branch.
         let x = s * sinc(th);
-        let y = s * libm::sinf(0.5 * th) * sinc(0.5 * th);
+        let y = s * super::trig::sin(0.5 * th) * sinc(0.5 * th);
         let n = Vec2::new(-self.dir.y, self.dir.x);
         self.origin + self.dir * x + n * y
     }
@@ -146,7 +154,7 @@ impl Arc {
     /// The unit tangent at arc length `s`.
     pub fn tangent_at(&self, s: f32) -> Vec2 {
         let th = self.curvature * s;
-        let (sn, cs) = (libm::sinf(th), libm::cosf(th));
+        let (cs, sn) = super::trig::sincos(th);
         Vec2::new(
             cs * self.dir.x - sn * self.dir.y,
             sn * self.dir.x + cs * self.dir.y,
@@ -202,14 +210,5 @@ impl Arc {
                 }
             }
         }
-    }
-}
-
-/// sin θ / θ, with the Taylor form near 0 where the quotient loses precision.
-fn sinc(th: f32) -> f32 {
-    if th.abs() < 1e-3 {
-        1.0 - th * th * (1.0 / 6.0)
-    } else {
-        libm::sinf(th) / th
     }
 }

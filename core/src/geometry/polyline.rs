@@ -1,6 +1,7 @@
 //! Nearest-point (Frenet) projection onto a predicted path, with per-segment data computed
 //! once per object and cycle so each projection costs a few multiply-adds per segment.
 
+use super::select::{clamp, min};
 use super::{Aabb, Vec2};
 use crate::capacity::MAX_PATH_POINTS;
 use crate::error::{InputError, Quantity};
@@ -8,6 +9,11 @@ use crate::error::{InputError, Quantity};
 /// Consecutive points closer than this are merged: a zero-length segment has no direction,
 /// and predictors emit them for stopped objects. 1 mm is far below any radar resolution.
 const MERGE_DISTANCE: f32 = 1e-3;
+
+// Segment indices are taken modulo MAX_PATH_POINTS (a mask the compiler can see is in
+// bounds, so the hot loops carry no bounds checks and no panic path), and segment sets are
+// u16 masks.
+const _: () = assert!(MAX_PATH_POINTS.is_power_of_two() && MAX_PATH_POINTS <= 16);
 
 /// A polyline prepared for projection: its points with coincident neighbours merged, the
 /// reciprocal squared length of every segment and the arc length at every point.
@@ -19,6 +25,14 @@ pub struct PathFrame {
     s_at: [f32; MAX_PATH_POINTS],
     /// 1/|P_{j+1} − P_j|², never infinite because merged points are closer than 1 mm.
     inv_len2: [f32; MAX_PATH_POINTS],
+    /// P_{j+1} − P_j per segment.
+    edge: [Vec2; MAX_PATH_POINTS],
+    /// s_{j+1} − s_j per segment.
+    seg_len: [f32; MAX_PATH_POINTS],
+    /// Centre and half extents of each segment's axis-aligned box, for the F search's
+    /// per-segment bounds ([`PathFrame::box_gap2`]).
+    seg_mid: [Vec2; MAX_PATH_POINTS],
+    seg_half: [Vec2; MAX_PATH_POINTS],
     n: usize,
     bbox: Aabb,
 }
@@ -50,6 +64,10 @@ impl PathFrame {
             points: [Vec2::ZERO; MAX_PATH_POINTS],
             s_at: [0.0; MAX_PATH_POINTS],
             inv_len2: [0.0; MAX_PATH_POINTS],
+            edge: [Vec2::ZERO; MAX_PATH_POINTS],
+            seg_len: [0.0; MAX_PATH_POINTS],
+            seg_mid: [Vec2::ZERO; MAX_PATH_POINTS],
+            seg_half: [Vec2::ZERO; MAX_PATH_POINTS],
             n: 0,
             bbox: Aabb::EMPTY,
         };
@@ -81,6 +99,10 @@ impl PathFrame {
                 }
                 f.inv_len2[n - 1] = 1.0 / l2;
                 f.s_at[n] = f.s_at[n - 1] + libm::sqrtf(l2);
+                f.edge[n - 1] = p - prev;
+                f.seg_len[n - 1] = f.s_at[n] - f.s_at[n - 1];
+                f.seg_mid[n - 1] = (prev + p) * 0.5;
+                f.seg_half[n - 1] = Vec2::new((p.x - prev.x).abs(), (p.y - prev.y).abs()) * 0.5;
             }
             f.points[n] = p;
             f.bbox = f.bbox.with(p);
@@ -105,6 +127,22 @@ impl PathFrame {
     /// Arc length at each point.
     pub fn arc_lengths(&self) -> &[f32] {
         &self.s_at[..self.len()]
+    }
+    /// Squared distance from `c` to the box of segment `j` grown by `r` on every side: a
+    /// lower bound of (dist(c, segment j) − r)² when that is positive. `j` is taken modulo
+    /// [`MAX_PATH_POINTS`]; past the last segment the box is the origin point.
+    ///
+    /// Per axis the gap is u = |c − mid| − half − r and its positive part is (u + |u|)/2,
+    /// exact in floats, which on the Cortex-M7's FPv4 (no VMAXNM) is two instructions
+    /// where a compare-and-select is four; this runs once per segment per bound.
+    #[inline(always)]
+    pub fn box_gap2(&self, j: usize, c: Vec2, r: f32) -> f32 {
+        let j = j & (MAX_PATH_POINTS - 1);
+        let (mid, half) = (self.seg_mid[j], self.seg_half[j]);
+        let ux = (c.x - mid.x).abs() - half.x - r;
+        let uy = (c.y - mid.y).abs() - half.y - r;
+        let (gx, gy) = (ux + ux.abs(), uy + uy.abs());
+        0.25 * (gx * gx + gy * gy)
     }
     /// Arc lengths as the fixed array (entries past [`PathFrame::len`] are 0).
     pub(crate) fn arc_lengths_array(&self) -> &[f32; MAX_PATH_POINTS] {
@@ -131,28 +169,31 @@ impl PathFrame {
     /// Proof: for z in the disc, dist(z, seg j) ∈ [D_j − r, D_j + r] with D_j = dist(c, seg j).
     /// The nearest segment j* of z has dist(z, seg j*) ≤ min_k (D_k + r), so D_j* − r ≤
     /// min_k D_k + r: every segment failing that test is never nearest for any z of the disc.
+    ///
+    /// The test runs on squared distances, D_j² ≤ (min_k D_k + 2r)², so it takes one square
+    /// root per call instead of one per segment (a software `sqrtf` is ~50 instructions on
+    /// the Cortex-M7). The limit is widened by 1e-5 relative so float rounding of the square
+    /// and the root (within 2.4e-7) can only add a segment, never drop one.
     pub fn candidate_segments(&self, c: Vec2, r: f32) -> u16 {
-        let mut d = [f32::INFINITY; MAX_PATH_POINTS];
-        let mut min = f32::INFINITY;
+        let mut d2 = [f32::INFINITY; MAX_PATH_POINTS];
+        let mut min2 = f32::INFINITY;
         let nseg = self.len().saturating_sub(1);
-        for (j, dj) in d.iter_mut().enumerate().take(nseg) {
-            let (Some(&a), Some(&b), Some(&il)) = (
-                self.points.get(j),
-                self.points.get(j + 1),
-                self.inv_len2.get(j),
-            ) else {
+        for (j, dj) in d2.iter_mut().enumerate().take(nseg) {
+            let (Some(&a), Some(&e), Some(&il)) =
+                (self.points.get(j), self.edge.get(j), self.inv_len2.get(j))
+            else {
                 break;
             };
-            let e = b - a;
             let w = c - a;
-            let t = (w.dot(e) * il).clamp(0.0, 1.0);
-            *dj = libm::sqrtf((w - e * t).norm2());
-            min = min.min(*dj);
+            let t = clamp(w.dot(e) * il, 0.0, 1.0);
+            *dj = (w - e * t).norm2();
+            min2 = min(min2, *dj);
         }
-        let lim = min + 2.0 * r;
+        let lim = super::root::sqrt(min2) + 2.0 * r;
+        let lim2 = lim * lim * (1.0 + 1e-5);
         let mut mask = 0u16;
-        for (j, &dj) in d.iter().enumerate().take(nseg) {
-            if dj <= lim {
+        for (j, &dj) in d2.iter().enumerate().take(nseg) {
+            if dj <= lim2 {
                 mask |= 1 << j;
             }
         }
@@ -162,38 +203,48 @@ impl PathFrame {
     /// As [`PathFrame::project`], over the segments in `mask` only (from
     /// [`PathFrame::candidate_segments`]); identical to it for points of that disc. A path
     /// without segments, or an empty mask, projects onto the start point.
+    ///
+    /// The scan keeps only the squared distance and the segment of the nearest so far (the
+    /// first of equally near ones) and works out the arc length once at the end: carrying
+    /// four values through every comparison cost 16 instructions per segment on the M7.
     pub fn project_masked(&self, p: Vec2, mask: u16) -> PathProjection {
-        let w0 = p - self.points[0];
-        let mut best = PathProjection {
-            s: 0.0,
-            d2: w0.norm2(),
-            behind: false,
-        };
-        let mut first = true;
-        let mut m = mask;
+        let mut m = mask & self.all_segments();
+        if m == 0 {
+            return PathProjection {
+                s: 0.0,
+                d2: (p - self.points[0]).norm2(),
+                behind: false,
+            };
+        }
+        let (mut bj, mut bd2) = (0usize, f32::INFINITY);
         while m != 0 {
-            let j = m.trailing_zeros() as usize;
+            let j = (m.trailing_zeros() as usize) & (MAX_PATH_POINTS - 1);
             m &= m - 1;
-            let n = self.len();
-            if j + 1 >= n {
-                break;
-            }
-            let a = self.points[j];
-            let e = self.points[j + 1] - a;
-            let w = p - a;
-            let t_raw = w.dot(e) * self.inv_len2[j];
-            let t = t_raw.clamp(0.0, 1.0);
-            let d2 = (w - e * t).norm2();
-            if d2 < best.d2 || first {
-                best = PathProjection {
-                    s: self.s_at[j] + t * (self.s_at[j + 1] - self.s_at[j]),
-                    d2,
-                    behind: j == 0 && t_raw < 0.0,
-                };
-                first = false;
+            let (_, d2) = self.segment_projection(p, j);
+            if d2 < bd2 {
+                bd2 = d2;
+                bj = j;
             }
         }
-        best
+        let j = bj & (MAX_PATH_POINTS - 1);
+        let (t_raw, d2) = self.segment_projection(p, j);
+        PathProjection {
+            s: self.s_at[j] + clamp(t_raw, 0.0, 1.0) * self.seg_len[j],
+            d2,
+            behind: j == 0 && t_raw < 0.0,
+        }
+    }
+
+    /// Projection of `p` onto segment `j` (mod [`MAX_PATH_POINTS`]): the unclamped segment
+    /// parameter and the squared distance.
+    #[inline(always)]
+    fn segment_projection(&self, p: Vec2, j: usize) -> (f32, f32) {
+        let j = j & (MAX_PATH_POINTS - 1);
+        let (a, e) = (self.points[j], self.edge[j]);
+        let w = p - a;
+        let t_raw = w.dot(e) * self.inv_len2[j];
+        let t = clamp(t_raw, 0.0, 1.0);
+        (t_raw, (w - e * t).norm2())
     }
 
     /// All segments, as a mask for [`PathFrame::project_masked`].

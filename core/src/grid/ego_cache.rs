@@ -21,14 +21,6 @@ impl Default for EgoGrid {
     }
 }
 
-fn ln_or_neg_inf(v: f32) -> f32 {
-    if v > 0.0 {
-        libm::logf(v)
-    } else {
-        f32::NEG_INFINITY
-    }
-}
-
 impl EgoGrid {
     /// An empty cache.
     pub const fn new() -> Self {
@@ -63,7 +55,7 @@ impl EgoGrid {
         if v != UNSET {
             return v;
         }
-        let b = ln_or_neg_inf(ego.upper_bound(cell_centre(ix, iy), CELL_RADIUS));
+        let b = ego.ln_upper_bound(cell_centre(ix, iy), CELL_RADIUS);
         self.cell[iy][ix] = b;
         self.computed += 1;
         b
@@ -76,7 +68,7 @@ impl EgoGrid {
         if v != UNSET {
             return v;
         }
-        let b = ln_or_neg_inf(ego.upper_bound(block_centre(bx, by), BLOCK_RADIUS));
+        let b = ego.ln_upper_bound(block_centre(bx, by), BLOCK_RADIUS);
         self.block[by][bx] = b;
         self.computed += 1;
         b

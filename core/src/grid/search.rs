@@ -8,15 +8,18 @@
 //!    the mode's height is largest, with its foot point on A's path and the midpoint between
 //!    (the product of a Laplace ridge and a Gaussian ridge peaks between the two ridges).
 //! 3. Every cell of the region whose bound UB_A(cell)·UB_B(cell) exceeds max(best, floor) is
-//!    evaluated at its centre; the others provably hold nothing above the best value found.
+//!    evaluated at its centre (or where A's ridge crosses it); the others provably hold
+//!    nothing above the best value found. B's bounds are taken over the cell square itself,
+//!    A's over its circumscribed disc.
 //! 4. The best few cells and seeds, and the cell with the highest surviving bound, are refined
-//!    by a compass search (see [`super::refine`]).
+//!    by a pattern search and a polish (see [`super::refine`]).
 
 use super::refine::refine;
 use super::{
-    block_centre, cell_centre, cell_range, clamp_to_extent, BLOCK, BLOCK_RADIUS, CELL_RADIUS,
-    EXTENT, NBX, NBY,
+    block_centre, cell_centre, cell_range, clamp_to_extent, BLOCK, BLOCK_HALF, BLOCK_RADIUS,
+    CELL_HALF, EXTENT, NBX, NBY,
 };
+use crate::capacity::MAX_MODES;
 use crate::field::ObjectField;
 use crate::geometry::{Aabb, Vec2};
 
@@ -69,6 +72,46 @@ const RUNNER_UP: f32 = 0.8;
 
 /// Most refinement starts per search.
 const STARTS: usize = 2;
+
+/// Seeds closer than this to an evaluated seed are skipped, m.
+const SEED_SEP: f32 = 0.25;
+
+/// Most seeds per search: the centre, four corners and three per mode.
+const MAX_SEEDS: usize = 5 + 3 * MAX_MODES;
+
+/// The seed points evaluated so far.
+struct Seeds {
+    pts: [Vec2; MAX_SEEDS],
+    n: usize,
+}
+
+impl Seeds {
+    fn new() -> Self {
+        Seeds {
+            pts: [Vec2::ZERO; MAX_SEEDS],
+            n: 0,
+        }
+    }
+    /// Records `p` and returns true unless it is within [`SEED_SEP`] of a recorded point
+    /// (or the list is full, which the seed count above rules out).
+    fn insert(&mut self, p: Vec2) -> bool {
+        let n = self.n.min(MAX_SEEDS);
+        if self.pts[..n]
+            .iter()
+            .any(|&q| (q - p).norm2() < SEED_SEP * SEED_SEP)
+        {
+            return false;
+        }
+        match self.pts.get_mut(n) {
+            Some(slot) => {
+                *slot = p;
+                self.n = n + 1;
+                true
+            }
+            None => false,
+        }
+    }
+}
 
 /// A small fixed list of the best points seen, best first.
 struct Best {
@@ -125,9 +168,46 @@ impl Best {
     }
 }
 
+/// What one F search spent: the evaluations of the product and the object bounds it took.
+/// `docs/performance.md` compares these with the cost floor.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct SearchStats {
+    /// Evaluations at seed points.
+    pub seed_evals: u32,
+    /// Object bounds over 4 × 4 m blocks, each with its segment masks.
+    pub block_bounds: u32,
+    /// Object bounds over cells.
+    pub cell_bounds: u32,
+    /// Evaluations at cell sample points.
+    pub cell_evals: u32,
+    /// Evaluations in the refinement.
+    pub refine_evals: u32,
+    /// Refinement starts.
+    pub starts: u32,
+}
+
+impl SearchStats {
+    /// All evaluations of the product.
+    pub fn evaluations(&self) -> u32 {
+        self.seed_evals + self.cell_evals + self.refine_evals
+    }
+}
+
 /// F = max over the grid extent of `a`·`b`, with its argmax. Values at or below `floor` are
 /// reported as 0 (at `b`'s footprint centre).
 pub fn max_product<A: GridField>(a: &mut A, b: &ObjectField, floor: f32) -> Peak {
+    max_product_counted(a, b, floor, &mut SearchStats::default())
+}
+
+/// [`max_product`], recording what the search spent in `stats` (overwritten).
+pub fn max_product_counted<A: GridField>(
+    a: &mut A,
+    b: &ObjectField,
+    floor: f32,
+    stats: &mut SearchStats,
+) -> Peak {
+    *stats = SearchStats::default();
     let floor = if floor.is_finite() && floor > 0.0 {
         floor
     } else {
@@ -152,10 +232,15 @@ pub fn max_product<A: GridField>(a: &mut A, b: &ObjectField, floor: f32) -> Peak
     let ir = |a: &A, p: Vec2| a.value(p) * crate::field::RiskField::value(b, p);
 
     let mut best = Best::new();
-    // Seeds.
-    let seed = |a: &mut A, p: Vec2, best: &mut Best| {
+    // Seeds. Modes of one object share their start and often their top point, so a seed
+    // within SEED_SEP of one already taken is skipped unevaluated: it would land in the same
+    // basin, and a seed only sets where the culling threshold starts (never what is culled).
+    let mut seen = Seeds::new();
+    let mut seed = |a: &mut A, p: Vec2, best: &mut Best| {
         let p = clamp_to_extent(p);
-        best.offer(ir(a, p), p, 1.0);
+        if seen.insert(p) {
+            best.offer(ir(a, p), p, 1.0);
+        }
     };
     seed(a, centre, &mut best);
     // The occupancy plateau times a sloped field peaks on the footprint's rim, usually at
@@ -191,6 +276,7 @@ pub fn max_product<A: GridField>(a: &mut A, b: &ObjectField, floor: f32) -> Peak
         }
     }
 
+    stats.seed_evals = seen.n as u32;
     // Bound-pruned coarse pass, block by block, then cell by cell, in the log domain so no
     // bound needs an exponential.
     let ((x0, x1), (y0, y1)) = cell_range(region);
@@ -202,8 +288,10 @@ pub fn max_product<A: GridField>(a: &mut A, b: &ObjectField, floor: f32) -> Peak
     // value found so far. The test per block is the same bound as before, only against a
     // threshold that has risen, so the culling stays a proof (a block is skipped only when its
     // bound is ≤ a value already found). The blocks are not sorted by bound: core's sort keeps
-    // bounds checks the panic-never check cannot see removed, and ordering saved 0.4 %.
-    let mut queue = [(f32::NEG_INFINITY, 0.0f32, 0u8, 0u8); NBX * NBY];
+    // bounds checks the panic-never check cannot see removed, and ordering saved 0.4 %. Each
+    // entry keeps its block's segment masks (12 bytes), which cost about 4,400 Cortex-M7
+    // instructions to make again.
+    let mut queue = [(f32::NEG_INFINITY, 0.0f32, 0u8, 0u8, [0u16; MAX_MODES]); NBX * NBY];
     let mut nq = 0usize;
     let thr0 = ln_of(best.top()).max(ln_floor);
     for by in y0 / BLOCK..y1.div_ceil(BLOCK) {
@@ -213,26 +301,26 @@ pub fn max_product<A: GridField>(a: &mut A, b: &ObjectField, floor: f32) -> Peak
                 continue;
             }
             let bc = block_centre(bx, by);
-            if la + b.ln_upper_bound_box(bc, BLOCK_RADIUS) <= thr0 {
+            if la + b.ln_upper_bound_box(bc, BLOCK_HALF) <= thr0 {
                 continue;
             }
+            stats.block_bounds += 1;
             let masks = b.segment_masks(bc, BLOCK_RADIUS);
-            let lb = b.ln_upper_bound_masked(bc, BLOCK_RADIUS, thr0 - la, &masks);
+            let lb = b.ln_upper_bound_masked(bc, BLOCK_HALF, thr0 - la, &masks);
             if la + lb <= thr0 {
                 continue;
             }
             if let Some(slot) = queue.get_mut(nq) {
-                *slot = (la + lb, lb, bx as u8, by as u8);
+                *slot = (la + lb, lb, bx as u8, by as u8, masks);
                 nq += 1;
             }
         }
     }
-    for &(ub_block, lb, bx, by) in queue.iter().take(nq) {
+    for &(ub_block, lb, bx, by, masks) in queue.iter().take(nq) {
         let (bx, by) = (bx as usize, by as usize);
         if ub_block <= ln_of(best.top()).max(ln_floor) {
             continue;
         }
-        let masks = b.segment_masks(block_centre(bx, by), BLOCK_RADIUS);
         for iy in (by * BLOCK).max(y0)..((by + 1) * BLOCK).min(y1) {
             for ix in (bx * BLOCK).max(x0)..((bx + 1) * BLOCK).min(x1) {
                 let thr = ln_of(best.top()).max(ln_floor);
@@ -241,11 +329,13 @@ pub fn max_product<A: GridField>(a: &mut A, b: &ObjectField, floor: f32) -> Peak
                     continue;
                 }
                 let c = cell_centre(ix, iy);
-                let ub = la + b.ln_upper_bound_masked(c, CELL_RADIUS, thr - la, &masks);
+                stats.cell_bounds += 1;
+                let ub = la + b.ln_upper_bound_masked(c, CELL_HALF, thr - la, &masks);
                 if ub <= thr {
                     continue;
                 }
                 let c = a.sample_point(c, 0.5 * super::CELL);
+                stats.cell_evals += 1;
                 let v = a.value(c) * b.value_masked(c, &masks);
                 best.offer(v, c, 1.5);
                 if ub > loose.0 && v < best.top() {
@@ -269,7 +359,9 @@ pub fn max_product<A: GridField>(a: &mut A, b: &ObjectField, floor: f32) -> Peak
         if v < RUNNER_UP * top {
             continue;
         }
-        let (v, p) = refine(a, b, p, v);
+        let (v, p, evals) = refine(a, b, p, v);
+        stats.starts += 1;
+        stats.refine_evals += evals;
         if v > out.value {
             out = Peak { value: v, at: p };
         }

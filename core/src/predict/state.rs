@@ -97,7 +97,8 @@ impl RoadState {
         let a_along = accel.dot(at.tangent);
         let a_lat = accel.dot(n) - lane_curvature * v_along * v_along;
         let heading = heading.map(|h| {
-            let dir = Vec2::new(libm::cosf(h), libm::sinf(h));
+            let (c, s) = crate::geometry::trig::sincos(h);
+            let dir = Vec2::new(c, s);
             if dir.dot(velocity) < 0.0 {
                 -dir
             } else {

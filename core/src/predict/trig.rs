@@ -28,7 +28,7 @@ pub(crate) fn sincos(x: f32) -> (f32, f32) {
         let c = 1.0 + x2 * (C2 + x2 * (C4 + x2 * (C6 + x2 * C8)));
         (c, s)
     } else {
-        (libm::cosf(x), libm::sinf(x))
+        crate::geometry::trig::sincos(x)
     }
 }
 
@@ -38,7 +38,7 @@ pub(crate) fn sinc(x: f32) -> f32 {
         let x2 = x * x;
         1.0 + x2 * (S3 + x2 * (S5 + x2 * S7))
     } else {
-        libm::sinf(x) / x
+        crate::geometry::trig::sinc(x)
     }
 }
 

@@ -3,7 +3,7 @@
 
 use crate::field::{EgoField, ObjectField, RiskField};
 use crate::geometry::{Aabb, Vec2};
-use crate::grid::{max_product, EgoGrid, GridField, Peak};
+use crate::grid::{max_product_counted, EgoGrid, GridField, Peak, SearchStats};
 
 /// The ego field of one cycle with its cached grid bounds. Build it once per cycle (or
 /// [`EgoRisk::reset`] it), then call [`EgoRisk::risk`] per object.
@@ -12,6 +12,7 @@ pub struct EgoRisk {
     field: EgoField,
     grid: EgoGrid,
     floor: f32,
+    stats: SearchStats,
 }
 
 impl EgoRisk {
@@ -22,6 +23,7 @@ impl EgoRisk {
             field,
             grid: EgoGrid::new(),
             floor,
+            stats: SearchStats::default(),
         }
     }
 
@@ -35,6 +37,12 @@ impl EgoRisk {
     /// The ego field.
     pub fn field(&self) -> &EgoField {
         &self.field
+    }
+
+    /// What the last [`EgoRisk::risk`] call spent (for profiling and the cost-floor
+    /// comparison).
+    pub fn last_stats(&self) -> SearchStats {
+        self.stats
     }
 
     /// Cells whose ego bound was computed this cycle (for profiling).
@@ -51,7 +59,7 @@ impl EgoRisk {
             field: &self.field,
             grid: &mut self.grid,
         };
-        max_product(&mut view, object, floor)
+        max_product_counted(&mut view, object, floor, &mut self.stats)
     }
 
     /// IR_ego,object at `p` (paper eq. 10).

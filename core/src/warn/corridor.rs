@@ -27,11 +27,13 @@ pub struct PathPoint {
 impl PathPoint {
     /// Unit tangent of the arc at the projection.
     pub fn tangent(&self) -> Vec2 {
-        Vec2::new(libm::cosf(self.heading), libm::sinf(self.heading))
+        let (c, s) = crate::geometry::trig::sincos(self.heading);
+        Vec2::new(c, s)
     }
     /// Unit normal (to the left) of the arc at the projection.
     pub fn normal(&self) -> Vec2 {
-        Vec2::new(-libm::sinf(self.heading), libm::cosf(self.heading))
+        let (c, s) = crate::geometry::trig::sincos(self.heading);
+        Vec2::new(-s, c)
     }
 }
 
@@ -115,8 +117,8 @@ impl Corridor {
         if libm::fabsf(k) < STRAIGHT_CURVATURE {
             return Vec2::new(s, 0.0);
         }
-        let phi = k * s;
-        Vec2::new(libm::sinf(phi) / k, (1.0 - libm::cosf(phi)) / k)
+        let (c, sn) = crate::geometry::trig::sincos(k * s);
+        Vec2::new(sn / k, (1.0 - c) / k)
     }
 
     /// Lateral gap between an object of width `width` at offset `d` and the corridor edge, m:

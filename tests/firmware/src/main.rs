@@ -20,8 +20,13 @@ mod worst;
 
 use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hprintln};
+use edrf_core::Engine;
+use static_cell::StaticCell;
 
 include!(concat!(env!("OUT_DIR"), "/scenarios.rs"));
+
+/// The warning engine's state.
+static ENGINE: StaticCell<Engine> = StaticCell::new();
 
 #[entry]
 fn main() -> ! {
@@ -35,9 +40,14 @@ fn main() -> ! {
     let cal = calibrate::run(&clock);
     let per = cal.insns_per_tick;
     let mut ok = true;
+    // One engine for the whole run, in a static as an ECU keeps it (80 KB): built in place by
+    // `init_with`, restarted per scene with `Engine::reset`, never on the stack.
+    let engine: &'static mut Engine = ENGINE.init_with(|| {
+        Engine::with_config(config::vehicle(), edrf_core::Params::PAPER, config::warn())
+    });
 
     for &(name, table) in SCENARIOS {
-        let mut r = replay::run(name, table, &clock);
+        let mut r = replay::run(name, table, &clock, engine);
         for (i, c) in r.costs.recorded().iter().enumerate() {
             hprintln!("COST {} step={} ticks={}", name, i, c);
         }
@@ -58,12 +68,12 @@ fn main() -> ! {
         ok &= r.corrupt == 0 && r.costs.steps() > 0;
     }
 
-    let worst = worst::run(&clock, per);
+    let worst = worst::run(&clock, engine, per);
     hprintln!(
         "WORSTCASE objects=64 modes=6x{} ticks={} insns={}",
         edrf_core::MAX_PATH_POINTS,
         worst,
-        worst * per
+        worst.saturating_mul(per)
     );
     let (stack_used, stack_free) = stack::used();
     hprintln!(

@@ -37,11 +37,11 @@ pub struct Replayed {
     pub corrupt: u32,
 }
 
-struct Loop<'c> {
+struct Loop<'c, 'e> {
     name: &'static str,
     clock: &'c Clock,
     assembler: Assembler,
-    engine: Engine,
+    engine: &'e mut Engine,
     encoder: WarningEncoder,
     next_tick: u64,
     watchdog_us: u64,
@@ -80,7 +80,7 @@ fn level_name(level: Level) -> &'static str {
     }
 }
 
-impl Loop<'_> {
+impl Loop<'_, '_> {
     /// Handles `first` and every further event; true if the engine stepped.
     fn drain(&mut self, first: Option<Step>, t: Timestamp) -> bool {
         let mut next = first;
@@ -193,13 +193,15 @@ fn report(
     }
 }
 
-/// Replays one embedded fixture and prints its events and per-step costs.
-pub fn run(name: &'static str, table: &[u8], clock: &Clock) -> Replayed {
+/// Replays one embedded fixture through `engine` (reset first) and prints its events and
+/// per-step costs.
+pub fn run(name: &'static str, table: &[u8], clock: &Clock, engine: &mut Engine) -> Replayed {
+    engine.reset();
     let mut lp = Loop {
         name,
         clock,
         assembler: Assembler::new(config::assembler()),
-        engine: Engine::with_config(config::vehicle(), edrf_core::Params::PAPER, config::warn()),
+        engine,
         encoder: WarningEncoder::new(),
         next_tick: 0,
         watchdog_us: config::watchdog_us(),

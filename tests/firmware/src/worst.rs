@@ -11,12 +11,11 @@ use cortex_m_semihosting::hprintln;
 use edrf_core::grid::{X_MAX, X_MIN, Y_MAX, Y_MIN};
 use edrf_core::predict::{EgoContext, KinematicPredictor, PredictError, Predictor};
 use edrf_core::{
-    DynProp, EgoMotion, Engine, Mode, Modes, Object, ObjectClass, Params, Snapshot, Timestamp,
-    Vec2, MAX_MODES, MAX_OBJECTS, MAX_PATH_POINTS,
+    DynProp, EgoMotion, Engine, Mode, Modes, Object, ObjectClass, Snapshot, Timestamp, Vec2,
+    MAX_MODES, MAX_OBJECTS, MAX_PATH_POINTS,
 };
 
 use crate::clock::Clock;
-use crate::config;
 
 /// Ego speed, m/s (72 km/h, the NHTSA test speed).
 const EGO_SPEED: f32 = 20.0;
@@ -127,14 +126,20 @@ fn coverage(engine: &Engine) -> Coverage {
 
 /// Largest step cost over `STEPS` cycles of the scene with `n` objects, in ticks, and the
 /// coverage of the last step.
-fn measure(clock: &Clock, n: usize, forced: bool) -> (u32, Coverage) {
-    let mut engine = Engine::new(config::vehicle(), Params::PAPER);
+fn measure(
+    clock: &Clock,
+    engine: &mut Engine,
+    road: &Road,
+    n: usize,
+    forced: bool,
+) -> (u32, Coverage) {
+    engine.reset();
     let mut full = FullModes::new();
     let mut kinematic = KinematicPredictor::default();
     let mut worst = 0;
     for k in 0..STEPS {
         let t = Timestamp::from_micros(1_000_000 + u64::from(k) * CYCLE_US);
-        let ego = EgoMotion::new(EGO_SPEED, 0.0, t);
+        let ego = EgoMotion::new(EGO_SPEED, road.yaw_rate, t);
         let snap = scene(n, t);
         let t0 = clock.now();
         if forced {
@@ -145,36 +150,78 @@ fn measure(clock: &Clock, n: usize, forced: bool) -> (u32, Coverage) {
         let t1 = clock.now();
         worst = worst.max(Clock::elapsed(t0, t1));
     }
-    (worst, coverage(&engine))
+    (worst, coverage(engine))
 }
 
-/// Prints `WORST` lines for 1, 8, 16, 32 and 64 objects; returns the 64-object forced cost,
-/// or `u32::MAX` when the engine did not use all 64 objects with all their modes.
-pub fn run(clock: &Clock, insns_per_tick: u32) -> u32 {
-    let mut full64 = u32::MAX;
-    for n in [1usize, 8, 16, 32, 64] {
-        let (forced, cov) = measure(clock, n, true);
-        let (kin, kcov) = measure(clock, n, false);
-        // Only a scene the engine fully used is a worst case; anything less fails run.sh.
-        let full = cov.used == n
-            && cov.modes == n * MAX_MODES
-            && cov.points == n * MAX_MODES * MAX_PATH_POINTS;
-        if n == 64 && full {
-            full64 = forced;
+/// The ego's road in a worst-case scene.
+pub struct Road {
+    /// Name in the `WORST` line.
+    pub name: &'static str,
+    /// Ego yaw rate, rad/s.
+    pub yaw_rate: f32,
+}
+
+/// A straight road and curves of 1000, 500, 300 and 150 m radius each way. On a curve the
+/// ego field's projection takes an arctangent and a square root, and every tangent and point
+/// on the arc a sine and a cosine; the F search asks for them per grid cell, so a curve costs
+/// more than a straight, and which curve costs most depends on where the ego path crosses the
+/// lattice (500 m was the costliest, docs/timing.md). 150 m at 20 m/s is 2.7 m/s² of lateral
+/// acceleration, a tight motorway exit.
+pub const ROADS: [Road; 9] = [
+    Road {
+        name: "straight",
+        yaw_rate: 0.0,
+    },
+    curve("left_r1000", 1000.0),
+    curve("right_r1000", -1000.0),
+    curve("left_r500", 500.0),
+    curve("right_r500", -500.0),
+    curve("left_r300", 300.0),
+    curve("right_r300", -300.0),
+    curve("left_r150", 150.0),
+    curve("right_r150", -150.0),
+];
+
+/// A curve of signed `radius` m (positive turning left) at the scene's ego speed.
+const fn curve(name: &'static str, radius: f32) -> Road {
+    Road {
+        name,
+        yaw_rate: EGO_SPEED / radius,
+    }
+}
+
+/// Prints `WORST` lines for 1, 8, 16, 32 and 64 objects on every road of [`ROADS`], all
+/// stepped by `engine` (reset before each scene); returns the costliest 64-object forced
+/// step, or `u32::MAX` when the engine did not use all 64 objects with all their modes on
+/// some road.
+pub fn run(clock: &Clock, engine: &mut Engine, insns_per_tick: u32) -> u32 {
+    let mut full64 = 0;
+    for road in &ROADS {
+        for n in [1usize, 8, 16, 32, 64] {
+            let (forced, cov) = measure(clock, engine, road, n, true);
+            let (kin, kcov) = measure(clock, engine, road, n, false);
+            // Only a scene the engine fully used is a worst case; anything less fails run.sh.
+            let full = cov.used == n
+                && cov.modes == n * MAX_MODES
+                && cov.points == n * MAX_MODES * MAX_PATH_POINTS;
+            if n == 64 {
+                full64 = if full { full64.max(forced) } else { u32::MAX };
+            }
+            hprintln!(
+                "WORST objects={} road={} used={} modes={} points={} full={} ticks={} insns={} kinematic_ticks={} kinematic_insns={} kinematic_modes={}",
+                n,
+                road.name,
+                cov.used,
+                cov.modes,
+                cov.points,
+                full,
+                forced,
+                forced * insns_per_tick,
+                kin,
+                kin * insns_per_tick,
+                kcov.modes
+            );
         }
-        hprintln!(
-            "WORST objects={} used={} modes={} points={} full={} ticks={} insns={} kinematic_ticks={} kinematic_insns={} kinematic_modes={}",
-            n,
-            cov.used,
-            cov.modes,
-            cov.points,
-            full,
-            forced,
-            forced * insns_per_tick,
-            kin,
-            kin * insns_per_tick,
-            kcov.modes
-        );
     }
     full64
 }
