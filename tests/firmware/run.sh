@@ -142,6 +142,9 @@ worst_all=$(printf '%s\n%s\n' "${worst:-0}" "${table_max:-0}" | sort -n | tail -
 worst_line=$(grep '^WORST ' "$run/out1.txt" | grep " insns=$worst_all " | head -n 1 | cut -d' ' -f2-3)
 check "$(status [ -n "$worst" ] && [ "$worst_all" -le "$BUDGET_INSNS" ])" "budget" "worst-case step $worst_all instructions ($worst_line) ≤ $BUDGET_INSNS"
 
+echo "--- maths library cost per call (instruction-derived)"
+grep '^PRIM' "$run/out1.txt" | sed 's/^PRIM /  /'
+
 echo "--- footprint"
 "$rig" elf-size --elf "$elf"
 grep -E '^(STACK|SIZES)' "$run/out1.txt" | sed 's/^/  /'

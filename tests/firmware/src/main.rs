@@ -13,6 +13,7 @@ mod calibrate;
 mod clock;
 mod config;
 mod frames;
+mod primitives;
 mod replay;
 mod stack;
 mod stats;
@@ -68,6 +69,7 @@ fn main() -> ! {
         ok &= r.corrupt == 0 && r.costs.steps() > 0;
     }
 
+    primitives::run(&clock, per);
     let worst = worst::run(&clock, engine, per);
     hprintln!(
         "WORSTCASE objects=64 modes=6x{} ticks={} insns={}",
