@@ -1,46 +1,11 @@
-//! Cheap trigonometry for the small per-step angles of path sampling.
+//! Small helpers of path sampling: cheap trigonometry, rotation, counts, the logistic.
 //!
 //! Every path is walked with a rotation recurrence: one (cos, sin) pair per path instead of one
-//! per point. The step angles are small (a 0.5 s step at a lateral acceleration of 8 m/s² and
-//! 10 m/s turns by 0.4 rad; road curvature ≤ 0.02/m over a 15 m step gives 0.3 rad), so a short
-//! Taylor series is exact to f32 precision there and much cheaper than `libm::sinf`/`cosf`.
+//! per point. The sine and cosine are the core's float-only ones (`geometry::trig`: Taylor
+//! kernels after a Cody–Waite reduction), much cheaper than `libm::sinf`/`cosf`, which reduce
+//! in `f64` (software on the Cortex-M7).
 
-/// Below this |angle| the 7th-order series is used: its truncation error, |x|⁹/9! ≈ 1e-9 at
-/// 0.5 rad, is under the f32 rounding of the result.
-const SERIES_LIMIT: f32 = 0.5;
-
-// Taylor coefficients as reciprocals, so the series costs multiplications only (a float
-// division is several times slower on a Cortex-M7, and `x / 6.0` cannot be rewritten as a
-// multiplication by the compiler because 1/6 is inexact).
-const S3: f32 = -1.0 / 6.0;
-const S5: f32 = 1.0 / 120.0;
-const S7: f32 = -1.0 / 5040.0;
-const C2: f32 = -0.5;
-const C4: f32 = 1.0 / 24.0;
-const C6: f32 = -1.0 / 720.0;
-const C8: f32 = 1.0 / 40320.0;
-
-/// (cos x, sin x).
-pub(crate) fn sincos(x: f32) -> (f32, f32) {
-    if libm::fabsf(x) < SERIES_LIMIT {
-        let x2 = x * x;
-        let s = x * (1.0 + x2 * (S3 + x2 * (S5 + x2 * S7)));
-        let c = 1.0 + x2 * (C2 + x2 * (C4 + x2 * (C6 + x2 * C8)));
-        (c, s)
-    } else {
-        crate::geometry::trig::sincos(x)
-    }
-}
-
-/// sin(x)/x, 1 at 0 (the chord of an arc is its length times sinc of half its angle).
-pub(crate) fn sinc(x: f32) -> f32 {
-    if libm::fabsf(x) < SERIES_LIMIT {
-        let x2 = x * x;
-        1.0 + x2 * (S3 + x2 * (S5 + x2 * S7))
-    } else {
-        crate::geometry::trig::sinc(x)
-    }
-}
+pub(crate) use crate::geometry::trig::{sinc, sincos};
 
 /// ⌈x⌉ clamped to 1…`max` (NaN gives 1), without `libm::ceilf`: the values are small
 /// segment counts, so the float-to-integer conversion is exact.
