@@ -226,7 +226,7 @@ pub fn run(name: &'static str, table: &[u8], clock: &Clock, engine: &mut Engine)
         lp.tick(t);
         lp.frames_seen = lp.frames_seen.saturating_add(1);
         let ts = Timestamp::from_micros(t);
-        let first = classify(lp.assembler.push(&frame, ts));
+        let first = classify(lp.assembler.push(&frame.can, ts));
         lp.drain(first, ts);
     }
     lp.out.corrupt = frames.corrupt;
