@@ -142,6 +142,10 @@ worst_all=$(printf '%s\n%s\n' "${worst:-0}" "${table_max:-0}" | sort -n | tail -
 worst_line=$(grep '^WORST ' "$run/out1.txt" | grep " insns=$worst_all " | head -n 1 | cut -d' ' -f2-3)
 check "$(status [ -n "$worst" ] && [ "$worst_all" -le "$BUDGET_INSNS" ])" "budget" "worst-case step $worst_all instructions ($worst_line) ≤ $BUDGET_INSNS"
 
+stepstack=$(sed -n 's/^STEPSTACK max=\([0-9]*\) window=\([0-9]*\).*/\1 \2/p' "$run/out1.txt")
+read -r step_max step_window <<<"${stepstack:-0 0}"
+check "$(status [ "$step_max" -gt 0 ] && [ "$step_max" -lt "$step_window" ])" "stack of one step" "deepest Engine::step of the worst-case scenes used $step_max bytes of stack (painted window $step_window)"
+
 echo "--- maths library cost per call (instruction-derived)"
 grep '^PRIM' "$run/out1.txt" | sed 's/^PRIM /  /'
 

@@ -46,3 +46,43 @@ pub fn used() -> (usize, usize) {
     }
     (top() - p, top() - bottom())
 }
+
+/// A window of stack below the caller's frame, painted so that [`Window::depth`] can tell how
+/// deep one call below it went: the stack one `Engine::step` needs, apart from the rig's.
+pub struct Window {
+    /// The stack pointer when painted (the frames above it are the caller's).
+    sp: usize,
+    /// The lowest painted address.
+    low: usize,
+}
+
+impl Window {
+    /// Paints `bytes` of free stack below the current stack pointer (less [`MARGIN`], the
+    /// frame of this function), clipped to the free RAM.
+    #[inline(never)]
+    pub fn paint(bytes: usize) -> Self {
+        let sp = cortex_m::register::msp::read() as usize;
+        let high = (sp - MARGIN) & !3;
+        let low = high.saturating_sub(bytes).max((bottom() + 3) & !3);
+        let mut p = low;
+        while p < high {
+            // SAFETY: [low, sp − MARGIN) lies between the end of the statics and the live
+            // frames (clipped to __sheap above), so no static and no live frame uses it;
+            // the loop writes whole aligned words inside it.
+            unsafe { ptr::write_volatile(p as *mut u32, PATTERN) };
+            p += 4;
+        }
+        Self { sp, low }
+    }
+
+    /// Bytes below the painting stack pointer written since [`Window::paint`]: the depth the
+    /// calls made after it reached. A depth beyond the window reads as the whole window.
+    pub fn depth(&self) -> usize {
+        let mut p = self.low;
+        // SAFETY: reads aligned words of the painted window, which stays mapped RAM.
+        while p < self.sp && unsafe { ptr::read_volatile(p as *const u32) } == PATTERN {
+            p += 4;
+        }
+        self.sp - p
+    }
+}

@@ -16,6 +16,7 @@ use edrf_core::{
 };
 
 use crate::clock::Clock;
+use crate::stack::Window;
 
 /// Ego speed, m/s (72 km/h, the NHTSA test speed).
 const EGO_SPEED: f32 = 20.0;
@@ -132,15 +133,19 @@ fn measure(
     road: &Road,
     n: usize,
     forced: bool,
-) -> (u32, Coverage) {
+) -> (u32, Coverage, usize) {
     engine.reset();
     let mut full = FullModes::new();
     let mut kinematic = KinematicPredictor::default();
     let mut worst = 0;
+    let mut stack = 0;
     for k in 0..STEPS {
         let t = Timestamp::from_micros(1_000_000 + u64::from(k) * CYCLE_US);
         let ego = EgoMotion::new(EGO_SPEED, road.yaw_rate, t);
         let snap = scene(n, t);
+        // Painted outside the timed window; the depth includes the step's call frame and
+        // the predictor's (the forced one wraps the kinematic predictor).
+        let window = Window::paint(STACK_WINDOW);
         let t0 = clock.now();
         if forced {
             engine.step_with(&mut full, &ego, Some(&snap), t);
@@ -148,10 +153,15 @@ fn measure(
             engine.step_with(&mut kinematic, &ego, Some(&snap), t);
         }
         let t1 = clock.now();
+        stack = stack.max(window.depth());
         worst = worst.max(Clock::elapsed(t0, t1));
     }
-    (worst, coverage(engine))
+    (worst, coverage(engine), stack)
 }
+
+/// Stack painted below a measured step, bytes: six times the deepest step measured (20 KB,
+/// docs/timing.md); run.sh fails if a step reaches the window's end.
+const STACK_WINDOW: usize = 128 * 1024;
 
 /// The ego's road in a worst-case scene.
 pub struct Road {
@@ -196,10 +206,12 @@ const fn curve(name: &'static str, radius: f32) -> Road {
 /// some road.
 pub fn run(clock: &Clock, engine: &mut Engine, insns_per_tick: u32) -> u32 {
     let mut full64 = 0;
+    let mut max_stack = 0;
     for road in &ROADS {
         for n in [1usize, 8, 16, 32, 64] {
-            let (forced, cov) = measure(clock, engine, road, n, true);
-            let (kin, kcov) = measure(clock, engine, road, n, false);
+            let (forced, cov, stack) = measure(clock, engine, road, n, true);
+            let (kin, kcov, kstack) = measure(clock, engine, road, n, false);
+            max_stack = max_stack.max(stack).max(kstack);
             // Only a scene the engine fully used is a worst case; anything less fails run.sh.
             let full = cov.used == n
                 && cov.modes == n * MAX_MODES
@@ -223,5 +235,6 @@ pub fn run(clock: &Clock, engine: &mut Engine, insns_per_tick: u32) -> u32 {
             );
         }
     }
+    hprintln!("STEPSTACK max={} window={}", max_stack, STACK_WINDOW);
     full64
 }
