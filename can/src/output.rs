@@ -214,6 +214,7 @@ mod tests {
                 why: o.fcw.why,
                 in_path: true,
                 f_evaluated: true,
+                f_complete: true,
             })
             .unwrap();
         o

@@ -56,6 +56,7 @@ pub struct Engine {
     last_speed: f32,
     objects: heapless::Vec<ObjectState, MAX_OBJECTS>,
     diagnostics: Diagnostics,
+    risk_units: u32,
 }
 
 impl Engine {
@@ -82,6 +83,7 @@ impl Engine {
             last_speed: 0.0,
             objects: heapless::Vec::new(),
             diagnostics: Diagnostics::default(),
+            risk_units: 0,
         }
     }
 
@@ -225,6 +227,7 @@ impl Engine {
     /// false and F = 0. Threat order: the raise level the object asks for (FCW or cut-in),
     /// then in-path, then required deceleration, then nearer first.
     fn risk_levels(&mut self, snapshot: &Snapshot, ego_speed: f32) {
+        self.risk_units = 0;
         let Some(er) = self.ego_risk.as_mut() else {
             return;
         };
@@ -245,6 +248,7 @@ impl Engine {
                 )
             });
         }
+        let mut budget = self.config.risk_work_units;
         for _ in 0..usize::from(self.config.max_risk_objects).min(MAX_OBJECTS) {
             let mut best: Option<(usize, (Level, bool, f32, f32))> = None;
             for (i, key) in keys.iter().enumerate() {
@@ -273,10 +277,12 @@ impl Engine {
             };
             match ObjectField::new(obj, &state.modes, ego_speed, &self.params) {
                 Ok(field) => {
-                    let peak = er.risk(&field);
+                    let peak = er.risk_within(&field, &mut budget);
                     risk.why.f = peak.value;
                     risk.why.f_at = peak.at;
                     risk.f_evaluated = true;
+                    risk.f_complete = er.last_stats().complete;
+                    self.risk_units = self.risk_units.saturating_add(er.last_stats().units);
                     state.has_field = true;
                 }
                 Err(_) => {
@@ -359,6 +365,13 @@ impl Engine {
         self.last_speed = 0.0;
         self.objects.clear();
         self.diagnostics = Diagnostics::default();
+        self.risk_units = 0;
+    }
+
+    /// Work units the F searches of the last cycle spent, of `WarnConfig::risk_work_units`:
+    /// the headroom an integrator has against the budget on their own traffic.
+    pub fn risk_work_spent(&self) -> u32 {
+        self.risk_units
     }
 
     /// The outputs of the last cycle.

@@ -6,7 +6,9 @@ mod refine;
 mod search;
 
 pub use ego_cache::EgoGrid;
-pub use search::{max_product, max_product_counted, GridField, Peak, SearchStats};
+pub use search::{
+    max_product, max_product_counted, max_product_within, GridField, Peak, SearchStats,
+};
 
 use crate::geometry::{Aabb, Vec2};
 

@@ -88,6 +88,10 @@ pub struct ObjectRisk {
     /// `WarnConfig::max_risk_objects` most threatening objects only; for the others
     /// `why.f` is 0 and this is false.
     pub f_evaluated: bool,
+    /// F's search finished within the cycle's work budget (`WarnConfig::risk_work_units`),
+    /// so F is the grid maximum. False with `f_evaluated` true: the budget ran out and F is
+    /// the best value found, a lower bound.
+    pub f_complete: bool,
 }
 
 /// The engine's outputs for one cycle.

@@ -76,8 +76,16 @@ fn skew(t: Vec2, u: Vec2) -> bool {
     t.cross(u).abs() > SIN_15 && t.dot(u).abs() > SIN_15
 }
 
-/// Improves (`v`, `p`) = (value, point); returns the best found and the evaluations spent.
-pub fn refine<A: GridField>(a: &A, b: &ObjectField, p: Vec2, v: f32) -> (f32, Vec2, u32) {
+/// Improves (`v`, `p`) = (value, point) with at most `budget` evaluations (and never more
+/// than [`MAX_EVALS`] plus the polish); returns the best found and the evaluations spent.
+pub fn refine<A: GridField>(
+    a: &A,
+    b: &ObjectField,
+    p: Vec2,
+    v: f32,
+    budget: u32,
+) -> (f32, Vec2, u32) {
+    let cap = MAX_EVALS.min(budget as usize);
     let t = a.axis(p);
     // The second frame is the object's footprint: its occupancy edge is the other ridge a
     // maximum sits on when the object is near the ego path.
@@ -102,12 +110,12 @@ pub fn refine<A: GridField>(a: &A, b: &ObjectField, p: Vec2, v: f32) -> (f32, Ve
     };
     let (mut base, mut bv) = (p, v);
     let mut h = FIRST_STEP;
-    while h >= LAST_STEP && s.evals < MAX_EVALS {
+    while h >= LAST_STEP && s.evals < cap {
         let (x, xv) = s.explore(base, bv, h);
         if xv > bv {
             // Pattern moves: keep jumping by the last displacement while it pays.
             let (mut prev, mut cur, mut cv) = (base, x, xv);
-            while s.evals < MAX_EVALS {
+            while s.evals < cap {
                 let y = clamp_to_extent(cur + (cur - prev));
                 let yv = s.f(y);
                 let (z, zv) = s.explore(y, yv, h);
@@ -125,7 +133,12 @@ pub fn refine<A: GridField>(a: &A, b: &ObjectField, p: Vec2, v: f32) -> (f32, Ve
             h *= 0.5;
         }
     }
-    let (v, p) = polish(&mut s, base, bv, 2.0 * h);
+    // The polish takes at most 7 evaluations.
+    let (v, p) = if s.evals + 7 <= budget as usize {
+        polish(&mut s, base, bv, 2.0 * h)
+    } else {
+        (bv, base)
+    };
     (v, p, s.evals as u32)
 }
 

@@ -67,6 +67,10 @@ fn ln_of(v: f32) -> f32 {
     }
 }
 
+/// Passes of the approximate best-first block order, and the ln-bound step between them.
+const ORDER_PASSES: usize = 8;
+const ORDER_STEP: f32 = 1.0;
+
 /// Fraction of the best coarse value a second start needs to be refined.
 const RUNNER_UP: f32 = 0.8;
 
@@ -185,6 +189,11 @@ pub struct SearchStats {
     pub refine_evals: u32,
     /// Refinement starts.
     pub starts: u32,
+    /// Work units spent (see [`max_product_within`]).
+    pub units: u32,
+    /// The coarse pass finished: F is the grid maximum to the refinement's accuracy. False
+    /// when the work budget ran out first; F is then the best value found, a lower bound.
+    pub complete: bool,
 }
 
 impl SearchStats {
@@ -207,7 +216,51 @@ pub fn max_product_counted<A: GridField>(
     floor: f32,
     stats: &mut SearchStats,
 ) -> Peak {
+    let mut unlimited = u32::MAX;
+    max_product_within(a, b, floor, stats, &mut unlimited)
+}
+
+/// Block bounds per evaluation's worth of work: the bound and the block's segment masks
+/// cost about two and a half evaluations on the Cortex-M7 (docs/timing.md).
+const BLOCK_WEIGHT: u32 = 2;
+
+/// [`max_product_counted`] within a work `budget`, which it decrements. The unit is one
+/// mode's share of an evaluation: an evaluation, a cell bound or a seed of an object with n
+/// modes costs n + 1 units (the modes and the ego/occupancy term), a block bound with its
+/// masks twice that, because their cost grows with the modes (about 450 Cortex-M7
+/// instructions per unit, `docs/timing.md`). When the budget runs out the coarse pass stops where it is and the
+/// refinement gets what is left, at least nothing: `stats.complete` is false and F is the
+/// best value found, a lower bound of the grid maximum. The budget is what makes the cost
+/// of a step bounded for any input; the blocks are visited best bound first, so a search cut
+/// short has looked where the maximum most likely is. Seeds are always evaluated (at most
+/// 23), and a refinement step in progress finishes (at most 17 evaluations past its cap),
+/// so a search may spend up to 40 evaluations' worth more than it was given; the budget
+/// then reads 0.
+pub fn max_product_within<A: GridField>(
+    a: &mut A,
+    b: &ObjectField,
+    floor: f32,
+    stats: &mut SearchStats,
+    budget: &mut u32,
+) -> Peak {
     *stats = SearchStats::default();
+    let start_budget = *budget;
+    let peak = search(a, b, floor, stats, budget);
+    stats.units = start_budget.saturating_sub(*budget);
+    peak
+}
+
+fn search<A: GridField>(
+    a: &mut A,
+    b: &ObjectField,
+    floor: f32,
+    stats: &mut SearchStats,
+    budget: &mut u32,
+) -> Peak {
+    stats.complete = true;
+    // Units per evaluation of this object (see max_product_within).
+    // `max(1)`: never 0, which the panic-never check needs to see for the divisions below.
+    let w = (b.modes().len() as u32).saturating_add(1).max(1);
     let floor = if floor.is_finite() && floor > 0.0 {
         floor
     } else {
@@ -277,6 +330,7 @@ pub fn max_product_counted<A: GridField>(
     }
 
     stats.seed_evals = seen.n as u32;
+    *budget = budget.saturating_sub(stats.seed_evals * w);
     // Bound-pruned coarse pass, block by block, then cell by cell, in the log domain so no
     // bound needs an exponential.
     let ((x0, x1), (y0, y1)) = cell_range(region);
@@ -294,7 +348,7 @@ pub fn max_product_counted<A: GridField>(
     let mut queue = [(f32::NEG_INFINITY, 0.0f32, 0u8, 0u8, [0u16; MAX_MODES]); NBX * NBY];
     let mut nq = 0usize;
     let thr0 = ln_of(best.top()).max(ln_floor);
-    for by in y0 / BLOCK..y1.div_ceil(BLOCK) {
+    'blocks: for by in y0 / BLOCK..y1.div_ceil(BLOCK) {
         for bx in x0 / BLOCK..x1.div_ceil(BLOCK) {
             let la = a.ln_block_bound(bx, by);
             if la + ln_pb <= thr0 {
@@ -304,6 +358,11 @@ pub fn max_product_counted<A: GridField>(
             if la + b.ln_upper_bound_box(bc, BLOCK_HALF) <= thr0 {
                 continue;
             }
+            if *budget < BLOCK_WEIGHT * w {
+                stats.complete = false;
+                break 'blocks;
+            }
+            *budget -= BLOCK_WEIGHT * w;
             stats.block_bounds += 1;
             let masks = b.segment_masks(bc, BLOCK_RADIUS);
             let lb = b.ln_upper_bound_masked(bc, BLOCK_HALF, thr0 - la, &masks);
@@ -316,35 +375,66 @@ pub fn max_product_counted<A: GridField>(
             }
         }
     }
-    for &(ub_block, lb, bx, by, masks) in queue.iter().take(nq) {
-        let (bx, by) = (bx as usize, by as usize);
-        if ub_block <= ln_of(best.top()).max(ln_floor) {
-            continue;
-        }
-        for iy in (by * BLOCK).max(y0)..((by + 1) * BLOCK).min(y1) {
-            for ix in (bx * BLOCK).max(x0)..((bx + 1) * BLOCK).min(x1) {
-                let thr = ln_of(best.top()).max(ln_floor);
-                let la = a.ln_cell_bound(ix, iy);
-                if la + lb <= thr {
-                    continue;
-                }
-                let c = cell_centre(ix, iy);
-                stats.cell_bounds += 1;
-                let ub = la + b.ln_upper_bound_masked(c, CELL_HALF, thr - la, &masks);
-                if ub <= thr {
-                    continue;
-                }
-                let c = a.sample_point(c, 0.5 * super::CELL);
-                stats.cell_evals += 1;
-                let v = a.value(c) * b.value_masked(c, &masks);
-                best.offer(v, c, 1.5);
-                if ub > loose.0 && v < best.top() {
-                    loose = (ub, c);
+    // Best bound first, approximately: passes over the queue take the blocks within
+    // ORDER_STEP·k of the highest bound, k = 1, 2, …, then the rest; a visited entry's bound
+    // is set to −∞. A sort would be exact but leaves panic paths (see above), and a few
+    // scans of at most 280 entries are cheap beside one block's cells.
+    let top_ub = queue
+        .iter()
+        .take(nq)
+        .fold(f32::NEG_INFINITY, |m, e| m.max(e.0));
+    'passes: for pass in 1..=ORDER_PASSES + 1 {
+        let cut = if pass > ORDER_PASSES {
+            f32::NEG_INFINITY
+        } else {
+            top_ub - ORDER_STEP * pass as f32
+        };
+        for entry in queue.iter_mut().take(nq) {
+            let (ub_block, lb, bx, by, masks) = *entry;
+            if ub_block == f32::NEG_INFINITY || (ub_block < cut && pass <= ORDER_PASSES) {
+                continue;
+            }
+            entry.0 = f32::NEG_INFINITY;
+            let (bx, by) = (bx as usize, by as usize);
+            if ub_block <= ln_of(best.top()).max(ln_floor) {
+                continue;
+            }
+            for iy in (by * BLOCK).max(y0)..((by + 1) * BLOCK).min(y1) {
+                for ix in (bx * BLOCK).max(x0)..((bx + 1) * BLOCK).min(x1) {
+                    let thr = ln_of(best.top()).max(ln_floor);
+                    let la = a.ln_cell_bound(ix, iy);
+                    if la + lb <= thr {
+                        continue;
+                    }
+                    let c = cell_centre(ix, iy);
+                    if *budget < w {
+                        stats.complete = false;
+                        break 'passes;
+                    }
+                    *budget -= w;
+                    stats.cell_bounds += 1;
+                    let ub = la + b.ln_upper_bound_masked(c, CELL_HALF, thr - la, &masks);
+                    if ub <= thr {
+                        continue;
+                    }
+                    if *budget < w {
+                        stats.complete = false;
+                        break 'passes;
+                    }
+                    *budget -= w;
+                    let c = a.sample_point(c, 0.5 * super::CELL);
+                    stats.cell_evals += 1;
+                    let v = a.value(c) * b.value_masked(c, &masks);
+                    best.offer(v, c, 1.5);
+                    if ub > loose.0 && v < best.top() {
+                        loose = (ub, c);
+                    }
                 }
             }
         }
     }
-    if loose.0 > ln_of(best.top()) {
+    if loose.0 > ln_of(best.top()) && *budget >= w {
+        *budget -= w;
         let v = ir(a, loose.1);
         best.offer(v, loose.1, 1.5);
     }
@@ -359,7 +449,8 @@ pub fn max_product_counted<A: GridField>(
         if v < RUNNER_UP * top {
             continue;
         }
-        let (v, p, evals) = refine(a, b, p, v);
+        let (v, p, evals) = refine(a, b, p, v, *budget / w);
+        *budget = budget.saturating_sub(evals * w);
         stats.starts += 1;
         stats.refine_evals += evals;
         if v > out.value {

@@ -3,7 +3,7 @@
 
 use crate::field::{EgoField, ObjectField, RiskField};
 use crate::geometry::{Aabb, Vec2};
-use crate::grid::{max_product_counted, EgoGrid, GridField, Peak, SearchStats};
+use crate::grid::{max_product_counted, max_product_within, EgoGrid, GridField, Peak, SearchStats};
 
 /// The ego field of one cycle with its cached grid bounds. Build it once per cycle (or
 /// [`EgoRisk::reset`] it), then call [`EgoRisk::risk`] per object.
@@ -60,6 +60,18 @@ impl EgoRisk {
             grid: &mut self.grid,
         };
         max_product_counted(&mut view, object, floor, &mut self.stats)
+    }
+
+    /// [`EgoRisk::risk`] within a work `budget` (see [`crate::grid::max_product_within`]),
+    /// which it decrements; [`EgoRisk::last_stats`] tells whether the search completed.
+    #[inline(never)]
+    pub fn risk_within(&mut self, object: &ObjectField, budget: &mut u32) -> Peak {
+        let floor = self.floor;
+        let mut view = EgoView {
+            field: &self.field,
+            grid: &mut self.grid,
+        };
+        max_product_within(&mut view, object, floor, &mut self.stats, budget)
     }
 
     /// IR_ego,object at `p` (paper eq. 10).

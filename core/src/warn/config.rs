@@ -10,6 +10,10 @@
 /// instructions, measured by `tests/firmware/run.sh` (`docs/timing.md`).
 pub const MAX_RISK_OBJECTS: u8 = 4;
 
+/// Default of [`WarnConfig::risk_work_units`]: see there. Calibrated on the firmware rig
+/// (`docs/timing.md`, "Bounded by construction").
+pub const RISK_WORK_UNITS: u32 = 5500;
+
 /// Configuration of the warning decisions.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
@@ -78,6 +82,12 @@ pub struct WarnConfig {
     /// one cycle rarely has more than a few; the cap bounds the worst-case step to the
     /// firmware budget (`docs/timing.md`).
     pub max_risk_objects: u8,
+    /// Work for all F searches of one cycle, in units of about one evaluation of the product
+    /// (`grid::max_product_within`), shared in threat order. A search that runs out stops
+    /// its coarse pass and reports the best value found, with `ObjectRisk::f_complete`
+    /// false. This is what bounds a step's cost for any scene: a search's cost is otherwise
+    /// set by how loose its bounds are over the region, which no object count limits.
+    pub risk_work_units: u32,
     /// Consecutive cycles a level's release condition must hold before the level drops
     /// (hysteresis in time): 3 cycles, 180–225 ms.
     pub release_cycles: u8,
@@ -112,6 +122,7 @@ impl WarnConfig {
         mode_enter_probability: 0.5,
         raise_cycles: 2,
         max_risk_objects: MAX_RISK_OBJECTS,
+        risk_work_units: RISK_WORK_UNITS,
         release_cycles: 3,
         min_hold_time: 1.0,
         release_ratio: 0.8,

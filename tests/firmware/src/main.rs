@@ -54,7 +54,7 @@ fn main() -> ! {
         }
         let p50 = r.costs.p50();
         hprintln!(
-            "SCENARIO {} steps={} events={} frames_sent={} p50_ticks={} max_ticks={} p50_insns={} max_insns={} unrecorded={} corrupt={}",
+            "SCENARIO {} steps={} events={} frames_sent={} p50_ticks={} max_ticks={} p50_insns={} max_insns={} max_units={} incomplete={} unrecorded={} corrupt={}",
             name,
             r.costs.steps(),
             r.events,
@@ -63,6 +63,8 @@ fn main() -> ! {
             r.costs.max(),
             p50 * per,
             r.costs.max() * per,
+            r.max_units,
+            r.incomplete,
             r.costs.dropped(),
             r.corrupt
         );

@@ -35,6 +35,10 @@ pub struct Replayed {
     pub frames_sent: u32,
     /// Table records that did not decode.
     pub corrupt: u32,
+    /// Most F work units one step spent (`Engine::risk_work_spent`).
+    pub max_units: u32,
+    /// Steps in which some F search ran out of the work budget.
+    pub incomplete: u32,
 }
 
 struct Loop<'c, 'e> {
@@ -102,9 +106,14 @@ impl Loop<'_, '_> {
         let snapshot = with_snapshot.then(|| self.assembler.snapshot());
         self.last_step = Some(t.as_micros());
         let t0 = self.clock.now();
-        let out = self.engine.step(&ego, snapshot, t);
+        self.engine.step(&ego, snapshot, t);
         let t1 = self.clock.now();
         self.out.costs.push(Clock::elapsed(t0, t1));
+        let out = self.engine.outputs();
+        self.out.max_units = self.out.max_units.max(self.engine.risk_work_spent());
+        if out.objects.iter().any(|o| o.f_evaluated && !o.f_complete) {
+            self.out.incomplete += 1;
+        }
         #[cfg(feature = "trace")]
         trace(t, out);
         report(self.name, &mut self.levels, &mut self.out.events, out, t);
@@ -213,6 +222,8 @@ pub fn run(name: &'static str, table: &[u8], clock: &Clock, engine: &mut Engine)
             events: 0,
             frames_sent: 0,
             corrupt: 0,
+            max_units: 0,
+            incomplete: 0,
         },
     };
     let mut frames = Frames::new(table);

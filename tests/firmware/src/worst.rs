@@ -20,8 +20,34 @@ use crate::stack::Window;
 
 /// Ego speed, m/s (72 km/h, the NHTSA test speed).
 const EGO_SPEED: f32 = 20.0;
-/// Object ground speed, m/s: slow enough that 6 s of travel stays inside the grid.
-const OBJECT_SPEED: f32 = 4.0;
+/// The objects' motion in a worst-case scene.
+pub struct Traffic {
+    /// Name in the `WORST` line.
+    pub name: &'static str,
+    /// Ground speed, m/s.
+    pub speed: f32,
+    /// x of the lattice's first column, m.
+    pub x0: f32,
+}
+
+/// Slow traffic (4 m/s, 6 s of travel stays inside the grid; the lattice 10–80 m ahead) and
+/// traffic a little faster than the ego (22 m/s, the lattice from 15 m behind to 55 m ahead).
+/// Fast objects have a large virtual mass (M grows with v^6.7), so the region where the
+/// product of the two fields can beat the floor is large and their F searches take the
+/// longest: without the work budget one step of the fast scene took 11 M instructions
+/// (`docs/timing.md`, "Bounded by construction").
+pub const TRAFFIC: [Traffic; 2] = [
+    Traffic {
+        name: "slow",
+        speed: 4.0,
+        x0: 10.0,
+    },
+    Traffic {
+        name: "fast",
+        speed: 22.0,
+        x0: -15.0,
+    },
+];
 /// Prediction horizon of the forced modes, s (the paper's t_la).
 const HORIZON: f32 = 6.0;
 /// Steps measured per configuration; the largest is reported.
@@ -76,16 +102,17 @@ impl Predictor for FullModes {
     }
 }
 
-/// `n` objects on a lattice ahead of the ego, spread over x 10…80 m and y ±10.5 m.
-pub fn scene(n: usize, t: Timestamp) -> Snapshot {
+/// `n` objects of `traffic` on a lattice of 10 m columns from `traffic.x0` and rows at
+/// y = −10.5 … 10.5 m.
+pub fn scene(n: usize, t: Timestamp, traffic: &Traffic) -> Snapshot {
     let mut s = Snapshot::empty(0, t);
     for i in 0..n.min(MAX_OBJECTS) {
         let (col, row) = ((i / 8) as f32, (i % 8) as f32);
         let o = Object {
             id: i as u8,
-            position: Vec2::new(10.0 + 10.0 * col, -10.5 + 3.0 * row),
+            position: Vec2::new(traffic.x0 + 10.0 * col, -10.5 + 3.0 * row),
             velocity_rel: Vec2::new(
-                OBJECT_SPEED - EGO_SPEED,
+                traffic.speed - EGO_SPEED,
                 if i % 2 == 0 { 0.3 } else { -0.3 },
             ),
             accel_rel: Vec2::ZERO,
@@ -130,19 +157,21 @@ fn coverage(engine: &Engine) -> Coverage {
 fn measure(
     clock: &Clock,
     engine: &mut Engine,
+    traffic: &Traffic,
     road: &Road,
     n: usize,
     forced: bool,
-) -> (u32, Coverage, usize) {
+) -> (u32, Coverage, usize, u32) {
     engine.reset();
     let mut full = FullModes::new();
     let mut kinematic = KinematicPredictor::default();
     let mut worst = 0;
     let mut stack = 0;
+    let mut units = 0;
     for k in 0..STEPS {
         let t = Timestamp::from_micros(1_000_000 + u64::from(k) * CYCLE_US);
         let ego = EgoMotion::new(EGO_SPEED, road.yaw_rate, t);
-        let snap = scene(n, t);
+        let snap = scene(n, t, traffic);
         // Painted outside the timed window; the depth includes the step's call frame and
         // the predictor's (the forced one wraps the kinematic predictor).
         let window = Window::paint(STACK_WINDOW);
@@ -154,9 +183,10 @@ fn measure(
         }
         let t1 = clock.now();
         stack = stack.max(window.depth());
+        units = units.max(engine.risk_work_spent());
         worst = worst.max(Clock::elapsed(t0, t1));
     }
-    (worst, coverage(engine), stack)
+    (worst, coverage(engine), stack, units)
 }
 
 /// Stack painted below a measured step, bytes: six times the deepest step measured (20 KB,
@@ -200,17 +230,21 @@ const fn curve(name: &'static str, radius: f32) -> Road {
     }
 }
 
-/// Prints `WORST` lines for 1, 8, 16, 32 and 64 objects on every road of [`ROADS`], all
+/// Prints `WORST` lines for 1, 8, 16, 32 and 64 objects of each [`TRAFFIC`] on every road of
+/// [`ROADS`], all
 /// stepped by `engine` (reset before each scene); returns the costliest 64-object forced
 /// step, or `u32::MAX` when the engine did not use all 64 objects with all their modes on
 /// some road.
 pub fn run(clock: &Clock, engine: &mut Engine, insns_per_tick: u32) -> u32 {
     let mut full64 = 0;
     let mut max_stack = 0;
-    for road in &ROADS {
+    for (traffic, road) in TRAFFIC
+        .iter()
+        .flat_map(|t| ROADS.iter().map(move |r| (t, r)))
+    {
         for n in [1usize, 8, 16, 32, 64] {
-            let (forced, cov, stack) = measure(clock, engine, road, n, true);
-            let (kin, kcov, kstack) = measure(clock, engine, road, n, false);
+            let (forced, cov, stack, units) = measure(clock, engine, traffic, road, n, true);
+            let (kin, kcov, kstack, _) = measure(clock, engine, traffic, road, n, false);
             max_stack = max_stack.max(stack).max(kstack);
             // Only a scene the engine fully used is a worst case; anything less fails run.sh.
             let full = cov.used == n
@@ -220,8 +254,9 @@ pub fn run(clock: &Clock, engine: &mut Engine, insns_per_tick: u32) -> u32 {
                 full64 = if full { full64.max(forced) } else { u32::MAX };
             }
             hprintln!(
-                "WORST objects={} road={} used={} modes={} points={} full={} ticks={} insns={} kinematic_ticks={} kinematic_insns={} kinematic_modes={}",
+                "WORST objects={} traffic={} road={} used={} modes={} points={} full={} ticks={} insns={} units={} kinematic_ticks={} kinematic_insns={} kinematic_modes={}",
                 n,
+                traffic.name,
                 road.name,
                 cov.used,
                 cov.modes,
@@ -229,6 +264,7 @@ pub fn run(clock: &Clock, engine: &mut Engine, insns_per_tick: u32) -> u32 {
                 full,
                 forced,
                 forced * insns_per_tick,
+                units,
                 kin,
                 kin * insns_per_tick,
                 kcov.modes
