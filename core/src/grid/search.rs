@@ -341,10 +341,10 @@ fn search<A: GridField>(
     // then the surviving blocks are visited and each is skipped when its bound is ≤ the best
     // value found so far. The test per block is the same bound as before, only against a
     // threshold that has risen, so the culling stays a proof (a block is skipped only when its
-    // bound is ≤ a value already found). The blocks are not sorted by bound: core's sort keeps
-    // bounds checks the panic-never check cannot see removed, and ordering saved 0.4 %. Each
-    // entry keeps its block's segment masks (12 bytes), which cost about 4,400 Cortex-M7
-    // instructions to make again.
+    // bound is ≤ a value already found). The second pass takes the blocks in approximate
+    // best-bound order (below), so a search the work budget cuts short has looked where the
+    // maximum most likely is. Each entry keeps its block's segment masks (12 bytes), which
+    // cost about 4,400 Cortex-M7 instructions to make again.
     let mut queue = [(f32::NEG_INFINITY, 0.0f32, 0u8, 0u8, [0u16; MAX_MODES]); NBX * NBY];
     let mut nq = 0usize;
     let thr0 = ln_of(best.top()).max(ln_floor);
