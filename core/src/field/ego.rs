@@ -198,11 +198,7 @@ impl EgoField {
     /// Behind the start the cap a(0)·exp(−|p − start|/c) is covered too: the start lies on the
     /// circle, so |p − start| ≥ |d|, and c ≤ λ(s_hi).
     pub fn upper_bound(&self, c: Vec2, r: f32) -> f32 {
-        let (fr, g) = self.arc.project_with_radius(c);
-        let rho = match self.arc.radius() {
-            Some(rad) => g * rad,
-            None => f32::INFINITY,
-        };
+        let (fr, rho) = self.project_for_bound(c);
         self.upper_bound_at(fr, rho, r)
     }
 
@@ -219,17 +215,24 @@ impl EgoField {
     /// ln(M·a) − d_min/λ, which spares the exponential that the F search's cached log-domain
     /// bounds would otherwise take and undo with a logarithm for every grid cell.
     pub fn ln_upper_bound(&self, c: Vec2, r: f32) -> f32 {
-        let (fr, g) = self.arc.project_with_radius(c);
-        let rho = match self.arc.radius() {
-            Some(rad) => g * rad,
-            None => f32::INFINITY,
-        };
+        let (fr, rho) = self.project_for_bound(c);
         match self.bound_terms(fr, rho, r) {
             Some((a, dmin, lambda)) if self.mass * a > 0.0 => {
                 libm::logf(self.mass * a) - dmin / lambda
             }
             _ => f32::NEG_INFINITY,
         }
+    }
+
+    /// The projection of `c` and its distance from the circle's centre (∞ on a line), which
+    /// both bounds start from.
+    fn project_for_bound(&self, c: Vec2) -> (Frenet, f32) {
+        let (fr, g) = self.arc.project_with_radius(c);
+        let rho = match self.arc.radius() {
+            Some(rad) => g * rad,
+            None => f32::INFINITY,
+        };
+        (fr, rho)
     }
 
     /// The factors of the bound over the disc (see [`EgoField::upper_bound`]): the largest

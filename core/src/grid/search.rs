@@ -250,6 +250,17 @@ pub fn max_product_within<A: GridField>(
     peak
 }
 
+/// Takes `units` from `budget` if it holds them; false (and nothing taken) if not.
+fn spend(budget: &mut u32, units: u32) -> bool {
+    match budget.checked_sub(units) {
+        Some(left) => {
+            *budget = left;
+            true
+        }
+        None => false,
+    }
+}
+
 fn search<A: GridField>(
     a: &mut A,
     b: &ObjectField,
@@ -358,11 +369,10 @@ fn search<A: GridField>(
             if la + b.ln_upper_bound_box(bc, BLOCK_HALF) <= thr0 {
                 continue;
             }
-            if *budget < BLOCK_WEIGHT * w {
+            if !spend(budget, BLOCK_WEIGHT * w) {
                 stats.complete = false;
                 break 'blocks;
             }
-            *budget -= BLOCK_WEIGHT * w;
             stats.block_bounds += 1;
             let masks = b.segment_masks(bc, BLOCK_RADIUS);
             let lb = b.ln_upper_bound_masked(bc, BLOCK_HALF, thr0 - la, &masks);
@@ -407,21 +417,19 @@ fn search<A: GridField>(
                         continue;
                     }
                     let c = cell_centre(ix, iy);
-                    if *budget < w {
+                    if !spend(budget, w) {
                         stats.complete = false;
                         break 'passes;
                     }
-                    *budget -= w;
                     stats.cell_bounds += 1;
                     let ub = la + b.ln_upper_bound_masked(c, CELL_HALF, thr - la, &masks);
                     if ub <= thr {
                         continue;
                     }
-                    if *budget < w {
+                    if !spend(budget, w) {
                         stats.complete = false;
                         break 'passes;
                     }
-                    *budget -= w;
                     let c = a.sample_point(c, 0.5 * super::CELL);
                     stats.cell_evals += 1;
                     let v = a.value(c) * b.value_masked(c, &masks);
@@ -433,8 +441,7 @@ fn search<A: GridField>(
             }
         }
     }
-    if loose.0 > ln_of(best.top()) && *budget >= w {
-        *budget -= w;
+    if loose.0 > ln_of(best.top()) && spend(budget, w) {
         let v = ir(a, loose.1);
         best.offer(v, loose.1, 1.5);
     }

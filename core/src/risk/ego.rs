@@ -3,7 +3,7 @@
 
 use crate::field::{EgoField, ObjectField, RiskField};
 use crate::geometry::{Aabb, Vec2};
-use crate::grid::{max_product_counted, max_product_within, EgoGrid, GridField, Peak, SearchStats};
+use crate::grid::{max_product_within, EgoGrid, GridField, Peak, SearchStats};
 
 /// The ego field of one cycle with its cached grid bounds. Build it once per cycle (or
 /// [`EgoRisk::reset`] it), then call [`EgoRisk::risk`] per object.
@@ -54,12 +54,8 @@ impl EgoRisk {
     /// profilers can attribute its cost.
     #[inline(never)]
     pub fn risk(&mut self, object: &ObjectField) -> Peak {
-        let floor = self.floor;
-        let mut view = EgoView {
-            field: &self.field,
-            grid: &mut self.grid,
-        };
-        max_product_counted(&mut view, object, floor, &mut self.stats)
+        let mut unlimited = u32::MAX;
+        self.risk_within(object, &mut unlimited)
     }
 
     /// [`EgoRisk::risk`] within a work `budget` (see [`crate::grid::max_product_within`]),
